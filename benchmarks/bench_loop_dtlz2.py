@@ -1,12 +1,15 @@
 """The optimisation loop on shifted DTLZ2 (issue 6, benchmark 2): 9 variables, 5 objectives,
 200 LHS samples + infill of 20 per cycle up to 670 evaluations, for the random (paper),
-spread and uncertainty infill strategies; IGD and normalised hypervolume of the surrogate's
+spread, uncertainty and optimistic infill strategies; IGD and normalised hypervolume of the surrogate's
 front (re-evaluated on the true problem) at 300 and 670 evaluations, the IGD of the archive
 (the non-dominated set of every truly evaluated design, what a pysamoo/GPSAF result reports),
-and the evaluations at which the 35 % criterion was first met. Objectives are shifted by +1 (DTLZ2's front touches 0).
+the evaluations at which the 35 % criterion was first met, and the IGD of the measured front
+once polished on the final surrogate (optimise/polish.py; the loop's data unchanged).
+Objectives are shifted by +1 (DTLZ2's front touches 0).
 
 Usage: python benchmarks/bench_loop_dtlz2.py [--seeds 3] [--population 210] [--generations 100]
-       [--strategies random,spread,uncertainty] [--trust FACTOR] [--floor MARGIN]
+       [--strategies random,spread,uncertainty,optimistic]
+       [--polish] [--trust FACTOR] [--floor MARGIN]
 """
 
 from __future__ import annotations
@@ -22,8 +25,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from optimise.criterion import accuracy_criterion  # noqa: E402
-from optimise.infill import select  # noqa: E402
-from optimise.loop import LoopSettings, optimise_on  # noqa: E402
+from optimise.infill import candidates, select  # noqa: E402
+from optimise.loop import LoopSettings, optimise_on, optimistic_pool  # noqa: E402
+from optimise.polish import polish_front  # noqa: E402
 from optimise.testproblems import ShiftedProblem  # noqa: E402
 from sampling.designspace import DesignSpace, Variable  # noqa: E402
 from sampling.lhs import latin_hypercube  # noqa: E402
@@ -58,13 +62,14 @@ def run(
     k: int = 20,
     trust: float | None = None,
     floor: float | None = None,
+    polish: bool = False,
 ) -> dict:
     prob = ShiftedProblem("dtlz2", 9, 5)
     pf = prob.pareto_front()
     space = DesignSpace(tuple(Variable(f"x{i}", "-", 0.0, 1.0, 0.5) for i in range(9)))
     X = latin_hypercube(space, 200, seed=seed)
     Y = prob(X)
-    kind = "ensemble" if strategy == "uncertainty" else "paper_mlp"
+    kind = "ensemble" if strategy in ("uncertainty", "optimistic") else "paper_mlp"
     s = Settings(kind=kind, hidden=[64, 48, 32], epochs=1500, seed=seed, output_scales={}, ensemble_size=5)
     ls = LoopSettings(
         population=pop,
@@ -81,23 +86,36 @@ def run(
         decision_weights=(0.2,) * 5,
         trust_radius_factor=trust,
         output_floor_margin=floor,
+        polish=polish,
     )
     out, met, c = {}, None, 0
     while True:
         model = Surrogate(s, space.names, [f"f{i}" for i in range(5)], prob.lower, prob.upper).fit(X, Y)
         front = optimise_on(model, prob.lower, prob.upper, np.full(5, 3.0), ls, c, X_train=X, Y_train=Y)
         n = len(X)
-        for mark in (300, budget):
-            if mark not in out and n >= mark - k + 1 and (n >= mark or n + k > budget):
-                out[mark] = (*indicators(prob(front["X"]), pf), archive_igd(Y, pf))
+        for mark in (300, budget):  # the front of the surrogate trained on the first `mark` evaluations
+            if mark not in out and n >= mark:
+                Xp = polish_front(model.predict, front["X"], front["F"], prob.lower, prob.upper)[0]
+                out[mark] = (*indicators(prob(front["X"]), pf), archive_igd(Y, pf), indicators(prob(Xp), pf)[0])
         if n >= budget:
             break
-        idx = select(front["F"], min(k, budget - n), strategy, seed=seed + c, std=front.get("std"))
-        Ynew = prob(front["X"][idx])
-        crit = accuracy_criterion(front["F"][idx], Ynew)["criterion_pct"]
+        if strategy == "optimistic":
+            front.update(optimistic_pool(model, prob.lower, prob.upper, np.full(5, 3.0), ls, c, X_train=X, Y_train=Y))
+        idx = select(
+            front["F"],
+            min(k, budget - n),
+            strategy,
+            seed=seed + c,
+            std=front.get("std"),
+            pool_lcb=front.get("pool_lcb"),
+        )
+        Xc, Fc = candidates(front)
+        Xs, Fs = Xc[idx], Fc[idx]
+        Ynew = prob(Xs)
+        crit = accuracy_criterion(Fs, Ynew)["criterion_pct"]
         if met is None and crit <= 35:
-            met = n + len(idx)
-        X, Y = np.vstack([X, front["X"][idx]]), np.vstack([Y, Ynew])
+            met = n + len(Xs)
+        X, Y = np.vstack([X, Xs]), np.vstack([Y, Ynew])
         c += 1
     return {
         "igd300": out[300][0],
@@ -107,6 +125,8 @@ def run(
         "arch300": out[300][2],
         "arch670": out[budget][2],
         "met": met,
+        "pol300": out[300][3],
+        "pol670": out[budget][3],
     }
 
 
@@ -119,14 +139,16 @@ def main() -> None:
     ap.add_argument("--strategies", default="random,spread,uncertainty")
     ap.add_argument("--trust", type=float, default=None, help="trust-region factor (None: off)")
     ap.add_argument("--floor", type=float, default=None, help="output-floor margin (None: off)")
+    ap.add_argument("--polish", action="store_true", help="refine the surrogate's front along its directions")
     args = ap.parse_args()
     print(
         f"shifted DTLZ2, 9 var, 5 obj; 200 LHS + 20/cycle to 670; NSGA-III {args.population} x {args.generations}; "
-        f"median of {args.seeds} seeds; trust region {args.trust}, output floor {args.floor}"
+        f"median of {args.seeds} seeds; trust region {args.trust}, output floor {args.floor}, "
+        f"polish {args.polish}"
     )
     for strat in args.strategies.split(","):
         res = [
-            run(strat, seed, args.population, args.generations, trust=args.trust, floor=args.floor)
+            run(strat, seed, args.population, args.generations, trust=args.trust, floor=args.floor, polish=args.polish)
             for seed in range(args.first_seed, args.first_seed + args.seeds)
         ]
         keys = ("igd300", "hv300", "igd670", "hv670", "arch300", "arch670")
@@ -140,7 +162,8 @@ def main() -> None:
         )
         print(
             f"{'':12s} per seed: IGD@300 {[round(r['igd300'], 3) for r in res]}  "
-            f"IGD@670 {[round(r['igd670'], 3) for r in res]}",
+            f"IGD@670 {[round(r['igd670'], 3) for r in res]}  final front polished: "
+            f"IGD@300 {[round(r['pol300'], 3) for r in res]}  IGD@670 {[round(r['pol670'], 3) for r in res]}",
             flush=True,
         )
 

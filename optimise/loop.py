@@ -18,8 +18,9 @@ import numpy as np
 
 from .criterion import accuracy_criterion
 from .decision import choose, hypervolume
-from .infill import select
+from .infill import candidates, select
 from .nsga import run_nsga3
+from .polish import polish_front
 from .problem import SurrogateProblem
 
 
@@ -56,6 +57,24 @@ class LoopSettings:
     min_cv_r2: float | None = None  # also require every metric's CV R² ≥ this to stop (None: paper)
     trust_radius_factor: float | None = None  # trust region: r = factor × median nearest-neighbour distance
     output_floor_margin: float | None = None  # predictions ≥ min(Y) − margin × range(Y) per metric (None: off)
+    polish: bool = False  # refine each front point along its own direction on the surrogate (optimise/polish.py)
+    infill_beta: float = 2.0  # optimistic infill: NSGA-III also on mean − beta × std (lower confidence bound)
+
+
+POOL_CYCLE_OFFSET = 5000  # the optimistic pool's NSGA-III draws from a seed stream of its own
+
+
+class Optimistic:
+    """A surrogate seen optimistically: its mean − ``beta`` × std (a lower confidence bound)."""
+
+    def __init__(self, model, beta: float):
+        self.model, self.beta = model, beta
+
+    def predict(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        mean, std = self.model.predict(X)
+        if std is None:
+            raise ValueError("optimistic infill needs a surrogate with a predictive std (ensemble or gp)")
+        return mean - self.beta * std, std
 
 
 def trust_radius(X: np.ndarray, lower: np.ndarray, upper: np.ndarray, factor: float) -> float:
@@ -90,9 +109,23 @@ def optimise_on(
     front = run_nsga3(
         problem, population=s.population, generations=s.generations, partitions=s.partitions, seed=s.seed + 7919 * cycle
     )
+    if s.polish and len(front["X"]):
+        front["X"], front["F"], front["n_polished"] = polish_front(
+            model.predict, front["X"], front["F"], lower, upper, feasible=problem.feasible
+        )
     _, std = model.predict(front["X"]) if len(front["X"]) else (None, None)
     front["std"] = std
     return front
+
+
+def optimistic_pool(model, lower, upper, limits, s: LoopSettings, cycle: int, X_train=None, Y_train=None) -> dict:
+    """NSGA-III on mean − β·std: designs the surrogate is unsure of and might be better than its
+    front (exploration where the data is thin). pool_X, pool_F (mean), pool_lcb."""
+    pool = optimise_on(
+        Optimistic(model, s.infill_beta), lower, upper, limits, s, cycle + POOL_CYCLE_OFFSET, X_train, Y_train
+    )
+    mean = model.predict(pool["X"])[0] if len(pool["X"]) else pool["F"]
+    return {"pool_X": pool["X"], "pool_F": mean, "pool_lcb": pool["F"]}
 
 
 def run_loop(
@@ -134,17 +167,27 @@ def run_loop(
         if front is None:
             log(f"cycle {c}: NSGA-III on the surrogate ({s.population} x {s.generations})")
             front = optimise_on(model, lower, upper, limits, s, c, X_train=X, Y_train=Y)
+            if s.infill_strategy == "optimistic":
+                front.update(optimistic_pool(model, lower, upper, limits, s, c, X_train=X, Y_train=Y))
             hv = hypervolume(front["F"], limits)
             recorder.save_cycle(
                 c, front_path=recorder.save_front(c, front), n_front=len(front["F"]), hypervolume=hv, stage="optimised"
             )
         k = min(s.infill_k, s.max_simulations - recorder.n_simulations())
-        idx = select(front["F"], k, s.infill_strategy, seed=s.seed + 104729 * c, std=front.get("std"))
-        log(f"cycle {c}: re-simulating {len(idx)} of {len(front['F'])} front solutions")
-        Ysim = evaluator(front["X"][idx], origin="infill", cycle=c)
+        idx = select(
+            front["F"],
+            k,
+            s.infill_strategy,
+            seed=s.seed + 104729 * c,
+            std=front.get("std"),
+            pool_lcb=front.get("pool_lcb"),
+        )
+        Xc, Fc = candidates(front)
+        log(f"cycle {c}: re-simulating {len(idx)} of {len(Fc)} candidate solutions")
+        Ysim = evaluator(Xc[idx], origin="infill", cycle=c)
         ok = np.all(np.isfinite(Ysim), axis=1)
         if ok.any():
-            crit = accuracy_criterion(front["F"][idx][ok], Ysim[ok], floor=1e-6 * limits)
+            crit = accuracy_criterion(Fc[idx][ok], Ysim[ok], floor=1e-6 * limits)
         else:
             crit = {"criterion_pct": float("inf"), "per_metric_pct": [float("nan")] * len(limits), "k": 0}
         converged = bool(ok.any() and crit["criterion_pct"] <= s.criterion_pct)

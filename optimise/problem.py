@@ -63,3 +63,10 @@ class SurrogateProblem(Problem):
             g.append((floor - mean) / scale)
         if g:
             out["G"] = np.hstack(g)
+
+    def feasible(self, x: np.ndarray) -> np.ndarray:
+        """(n,) bool: every constraint of the problem met at the designs x (n, d)."""
+        out: dict = {}
+        self._evaluate(np.atleast_2d(x), out)
+        G = out.get("G")
+        return np.ones(len(np.atleast_2d(x)), bool) if G is None else np.all(G <= 0, axis=1)

@@ -144,7 +144,17 @@ class OptimiserSpec(Strict):
     partitions: int = Field(6, ge=1)
     seed: int = 1
     infill_k: int = Field(20, ge=1)
-    infill_strategy: Literal["random", "spread", "uncertainty"] = "random"
+    infill_strategy: Literal["random", "spread", "uncertainty", "optimistic"] = "random"
+    infill_beta: float = Field(
+        2.0,
+        gt=0,
+        description="optimistic infill: half the picks come from NSGA-III on mean − beta × std (needs ensemble or gp)",
+    )
+    polish: bool = Field(
+        False,
+        description="refine every front point along its own direction on the surrogate after NSGA-III "
+        "(kept only where all predicted metrics improve and every constraint holds)",
+    )
     criterion_pct: float = Field(35.0, gt=0)
     max_cycles: int = Field(25, ge=1)
     max_simulations: int = Field(700, ge=1)

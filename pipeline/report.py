@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from optimise.infill import candidates
 from sim.metrics import METRIC_KEYS
 from sim.simulate import simulate
 from sim.track import describe as describe_track
@@ -24,6 +25,7 @@ from sim.wind import describe as describe_wind
 
 from . import figures
 from .provenance import versions
+from .stages import load_front_file
 
 
 class _Doc:
@@ -306,14 +308,14 @@ def build_report(study) -> Path:
         doc.heading("Surrogate quality")
         pred, simv = [], []
         for c in cycles:
-            fz = np.load(store.root / c["front_path"])
+            Xc, Fc = candidates(load_front_file(store.root / c["front_path"]))
             idx = c.get("infill_ids") or []
             rows_c = [r for r in sims if r["origin"] == "infill" and r["cycle"] == c["cycle"]]
             by_design = {json.dumps(r["design"], sort_keys=True): r for r in rows_c}
             for i in idx:
-                r = by_design.get(json.dumps(sp.as_dict(fz["X"][i]), sort_keys=True))
+                r = by_design.get(json.dumps(sp.as_dict(Xc[i]), sort_keys=True))
                 if r and r["status"] == "ok":
-                    pred.append(fz["F"][i])
+                    pred.append(Fc[i])
                     simv.append(_vec(r["metrics"]))
         if pred:
             doc.figure(

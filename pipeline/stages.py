@@ -229,14 +229,25 @@ class StoreRecorder:
         rec = self.get_cycle(cycle)
         if not rec or not rec.get("front_path"):
             return None
-        data = np.load(self.study.store.root / rec["front_path"])
-        return {"X": data["X"], "F": data["F"], "std": data["std"] if data["std"].size else None}
+        return load_front_file(self.study.store.root / rec["front_path"])
 
     def save_front(self, cycle, front) -> str:
         path = self.study.store.subdir("fronts") / f"front_cycle{cycle:03d}.npz"
         std = front.get("std")
-        np.savez(path, X=front["X"], F=front["F"], std=np.zeros(0) if std is None else std)
+        pool = {k: front[k] for k in POOL_KEYS if front.get(k) is not None}
+        np.savez(path, X=front["X"], F=front["F"], std=np.zeros(0) if std is None else std, **pool)
         return str(path.relative_to(self.study.store.root))
+
+
+POOL_KEYS = ("pool_X", "pool_F", "pool_lcb")  # the optimistic infill's candidates, stored with the front
+
+
+def load_front_file(path: Path) -> dict:
+    """A cycle's front (X, F, std) and, for optimistic infill, its pool."""
+    data = np.load(path)
+    front = {"X": data["X"], "F": data["F"], "std": data["std"] if data["std"].size else None}
+    front.update({k: data[k] for k in POOL_KEYS if k in data.files})
+    return front
 
 
 def loop_settings(study: Study) -> LoopSettings:
@@ -257,6 +268,8 @@ def loop_settings(study: Study) -> LoopSettings:
         min_cv_r2=o.min_cv_r2,
         trust_radius_factor=o.trust_radius_factor,
         output_floor_margin=o.output_floor_margin,
+        polish=o.polish,
+        infill_beta=o.infill_beta,
     )
 
 

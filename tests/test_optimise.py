@@ -220,3 +220,71 @@ def test_output_floor_keeps_predictions_within_reach_of_the_simulations():
         model, prob.lower, prob.upper, np.full(5, 3.0), replace(s, output_floor_margin=0.05), 0, X_train=X, Y_train=Y
     )
     assert len(guarded["F"]) > 0 and np.all(guarded["F"] >= floor - 1e-9)
+
+
+def test_polish_moves_front_points_onto_the_true_front_of_an_exact_model():
+    """DTLZ2's front needs the distance variables x5..x9 at 0.5 (g = 0); a front with them
+    off 0.5 is dominated by the same angles with g = 0, and polishing on the exact function
+    finds that: g falls, and every moved point dominates its start."""
+    from optimise.polish import polish_front
+
+    prob = ShiftedProblem("dtlz2", 9, 5)
+    rng = np.random.default_rng(4)
+    X = np.hstack([rng.uniform(0.1, 0.9, (30, 4)), rng.uniform(0.25, 0.75, (30, 5))])
+    F = prob(X)
+
+    def exact(Z):
+        return prob(Z), None
+
+    g0 = ((X[:, 4:] - 0.5) ** 2).sum(axis=1)
+    Xp, Fp, moved = polish_front(exact, X, F, prob.lower, prob.upper)
+    g1 = ((Xp[:, 4:] - 0.5) ** 2).sum(axis=1)
+    assert moved >= 25
+    assert np.median(g1) < 0.1 * np.median(g0)
+    assert np.all(Fp <= F + 1e-12)
+    np.testing.assert_allclose(Fp, prob(Xp))
+    # a constraint that refuses every new point leaves the front as it was
+    Xr, Fr, moved_r = polish_front(exact, X, F, prob.lower, prob.upper, feasible=lambda Z: np.zeros(len(Z), bool))
+    assert moved_r == 0 and np.array_equal(Xr, X) and np.array_equal(Fr, F)
+
+
+def test_optimistic_infill_takes_half_from_the_lower_confidence_bound_pool():
+    """Half the picks come from NSGA-III on mean − β·std: designs where the ensemble disagrees
+    (std larger than on its own front), re-simulated and judged by the mean prediction."""
+    from dataclasses import replace
+
+    prob, rec, evaluator, s, make = _setup(max_cycles=1)
+
+    def make_ens():
+        st = Settings(
+            kind="ensemble",
+            hidden=[32, 24],
+            activations=["tanh", "softplus"],
+            epochs=400,
+            seed=2,
+            output_scales={},
+            ensemble_size=3,
+        )
+        return Surrogate(st, [f"x{i}" for i in range(9)], [f"m{i}" for i in range(5)], prob.lower, prob.upper)
+
+    s = replace(s, infill_strategy="optimistic", infill_k=6, population=40, generations=30)
+    _loop(prob, rec, evaluator, s, make_ens)
+    front, c = rec.fronts[0], rec.cycles[0]
+    n_pool = len(front["pool_X"])
+    idx = np.array(c["infill_index"])
+    assert n_pool > 0 and (idx < n_pool).sum() == 3 and (idx >= n_pool).sum() == 3
+    model = rec.models[0]
+    mean, std = model.predict(front["pool_X"])
+    np.testing.assert_allclose(front["pool_F"], mean)
+    np.testing.assert_allclose(front["pool_lcb"], mean - 2.0 * std)
+    # the pool looks where the ensemble is less sure than on its own front
+    rel = lambda sd, m: np.median((sd / m).sum(axis=1))  # noqa: E731
+    assert rel(std, mean) > rel(front["std"], front["F"])
+    # the re-simulated designs are the candidates picked, in the training data now
+    from optimise.infill import candidates
+
+    Xc, _ = candidates(front)
+    Xtr, _ = rec.training_data()
+    np.testing.assert_allclose(Xtr[-6:], Xc[idx])
+    with pytest.raises(ValueError, match="optimistic infill needs"):
+        _loop(*_setup(max_cycles=1)[:3], s, make)  # a single network has no std

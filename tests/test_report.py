@@ -24,6 +24,11 @@ SMALL = [
     "optimiser.infill_k=3",
     "surrogate.epochs=300",
     "surrogate.cv_folds=3",
+    # the store's optimistic-infill path (pool saved with the front, infill ids into candidates) and polishing
+    "surrogate.kind=ensemble",
+    "surrogate.ensemble_size=3",
+    "optimiser.infill_strategy=optimistic",
+    "optimiser.polish=true",
 ]
 
 
@@ -123,3 +128,25 @@ def test_report_is_written_while_another_process_holds_the_run(report):
     finally:
         holder.close()
     assert path.exists()
+
+
+def test_optimistic_pool_is_stored_and_its_picks_are_simulated(report):
+    """The cycle's infill ids index the pool-then-front candidates; each picked design was simulated."""
+    import numpy as np
+
+    from optimise.infill import candidates
+    from pipeline.stages import load_front_file
+    from pipeline.store import RunStore
+
+    st = RunStore(report.parent.parent, writer=False, create=False)
+    c = st.cycles()[0]
+    front = load_front_file(st.root / c["front_path"])
+    Xc, _ = candidates(front)
+    infill = [r for r in st.simulations() if r["origin"] == "infill" and r["cycle"] == 0]
+    st.close()
+    assert len(front["pool_X"]) > 0 and len(c["infill_ids"]) == 3
+    assert sum(i < len(front["pool_X"]) for i in c["infill_ids"]) == 1  # ⌊3/2⌋ from the pool
+    assert len(infill) == 3
+    simulated = np.array([list(r["design"].values()) for r in infill])  # stored in the design space's order
+    for i in c["infill_ids"]:
+        assert np.abs(simulated - Xc[i]).max(axis=1).min() < 1e-9 * np.abs(Xc[i]).max()

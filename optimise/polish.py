@@ -1,0 +1,70 @@
+"""Local refinement of a front on the surrogate: each point moved along its own direction.
+
+With five objectives almost every point of a population is non-dominated, so NSGA-III's
+survival keeps points that a small surrogate error makes look non-dominated even where the
+same trade-off can be had with every metric smaller (on DTLZ2: distance variables left off
+their optimum). Each front point x0 with predicted F0 is moved to minimise the achievement
+scalarising function along its own ray from a reference point z below the front,
+``max_i (f_i(x) − z_i)/(F0_i − z_i)`` (smoothed, augmented), by L-BFGS-B on all points at
+once with finite-difference gradients. A value below 1 means every predicted metric is
+smaller than at x0: a point replaces x0 only if it dominates it in prediction.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import minimize
+
+
+def polish_front(
+    predict,
+    X: np.ndarray,
+    F: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    *,
+    tau: float = 0.02,
+    rho: float = 1e-3,
+    max_iter: int = 1000,
+    step: float = 1e-4,
+    feasible=None,
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """Refined (X, F) of the front (n, d), (n, m) and how many points moved.
+
+    ``predict(X) -> (mean, std)``; ``tau``: smoothing of the max (in ASF units, 1 = the
+    point's own distance to z); ``rho``: augmentation weight; ``step``: finite-difference
+    step as a fraction of each variable's range; ``feasible(X) -> (n,) bool``: the problem's
+    constraints (limits, trust region, output floor); a refined point must meet them too.
+    """
+    X, F = np.asarray(X, dtype=float), np.asarray(F, dtype=float)
+    n, d = X.shape
+    if n == 0:
+        return X, F, 0
+    lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+    span = hi - lo
+    z = F.min(axis=0) - 0.05 * np.where(np.ptp(F, axis=0) > 0, np.ptp(F, axis=0), 1.0)
+    w = F - z
+
+    def fun(v: np.ndarray) -> tuple[float, np.ndarray]:
+        u = v.reshape(n, d)  # unit-cube coordinates
+        h = np.where(u + step <= 1.0, step, -step)  # forward difference, backward at the upper bound
+        stack = np.vstack([u] + [u + h[:, j : j + 1] * np.eye(d)[j] for j in range(d)])
+        Fa = predict(lo + stack * span)[0].reshape(d + 1, n, -1)
+        R = (Fa - z) / w
+        top = R.max(axis=2, keepdims=True)
+        a = top[..., 0] + tau * np.log(np.exp((R - top) / tau).sum(axis=2)) + rho * R.sum(axis=2)
+        grad = (a[1:] - a[0]).T / h
+        return float(a[0].sum()), grad.ravel()
+
+    u0 = (X - lo) / span
+    res = minimize(
+        fun, u0.ravel(), jac=True, method="L-BFGS-B", bounds=[(0.0, 1.0)] * (n * d), options={"maxiter": max_iter}
+    )
+    Xn = lo + res.x.reshape(n, d) * span
+    Fn = predict(Xn)[0]
+    better = np.all(Fn <= F, axis=1) & np.any(Fn < F, axis=1)
+    if feasible is not None:
+        better &= feasible(Xn)
+    X_out, F_out = X.copy(), F.copy()
+    X_out[better], F_out[better] = Xn[better], Fn[better]
+    return X_out, F_out, int(better.sum())
