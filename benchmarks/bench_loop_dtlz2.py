@@ -4,7 +4,9 @@ spread, uncertainty and optimistic infill strategies; IGD and normalised hypervo
 front (re-evaluated on the true problem) at 300 and 670 evaluations, the IGD of the archive
 (the non-dominated set of every truly evaluated design, what a pysamoo/GPSAF result reports),
 the evaluations at which the 35 % criterion was first met, and the IGD of the measured front
-once polished on the final surrogate (optimise/polish.py; the loop's data unchanged).
+once polished on the final surrogate (optimise/polish.py; the loop's data unchanged), and the
+generational distance at 670 (how far the front's points lie from the true front: convergence
+without coverage; a perfect 210-point front has IGD 0.166 against the 1820 points used here).
 Objectives are shifted by +1 (DTLZ2's front touches 0).
 
 Usage: python benchmarks/bench_loop_dtlz2.py [--seeds 3] [--population 210] [--generations 100]
@@ -32,6 +34,12 @@ from optimise.testproblems import ShiftedProblem  # noqa: E402
 from sampling.designspace import DesignSpace, Variable  # noqa: E402
 from sampling.lhs import latin_hypercube  # noqa: E402
 from surrogate.model import Settings, Surrogate  # noqa: E402
+
+
+def GD(pf: np.ndarray):
+    from pymoo.indicators.gd import GD as _GD
+
+    return _GD(pf)
 
 
 def indicators(F_true_of_front: np.ndarray, pf: np.ndarray) -> tuple[float, float]:
@@ -86,7 +94,7 @@ def run(
         decision_weights=(0.2,) * 5,
         trust_radius_factor=trust,
         output_floor_margin=floor,
-        polish=polish,
+        polish="every_cycle" if polish else "off",
     )
     out, met, c = {}, None, 0
     while True:
@@ -96,7 +104,12 @@ def run(
         for mark in (300, budget):  # the front of the surrogate trained on the first `mark` evaluations
             if mark not in out and n >= mark:
                 Xp = polish_front(model.predict, front["X"], front["F"], prob.lower, prob.upper)[0]
-                out[mark] = (*indicators(prob(front["X"]), pf), archive_igd(Y, pf), indicators(prob(Xp), pf)[0])
+                out[mark] = (
+                    *indicators(prob(front["X"]), pf),
+                    archive_igd(Y, pf),
+                    indicators(prob(Xp), pf)[0],
+                    float(GD(pf)(prob(front["X"]))),
+                )
         if n >= budget:
             break
         if strategy == "optimistic":
@@ -127,6 +140,7 @@ def run(
         "met": met,
         "pol300": out[300][3],
         "pol670": out[budget][3],
+        "gd670": out[budget][4],
     }
 
 
@@ -139,7 +153,9 @@ def main() -> None:
     ap.add_argument("--strategies", default="random,spread,uncertainty")
     ap.add_argument("--trust", type=float, default=None, help="trust-region factor (None: off)")
     ap.add_argument("--floor", type=float, default=None, help="output-floor margin (None: off)")
-    ap.add_argument("--polish", action="store_true", help="refine the surrogate's front along its directions")
+    ap.add_argument(
+        "--polish", action="store_true", help="refine every cycle's front along its directions (polish: every_cycle)"
+    )
     args = ap.parse_args()
     print(
         f"shifted DTLZ2, 9 var, 5 obj; 200 LHS + 20/cycle to 670; NSGA-III {args.population} x {args.generations}; "
@@ -163,7 +179,8 @@ def main() -> None:
         print(
             f"{'':12s} per seed: IGD@300 {[round(r['igd300'], 3) for r in res]}  "
             f"IGD@670 {[round(r['igd670'], 3) for r in res]}  final front polished: "
-            f"IGD@300 {[round(r['pol300'], 3) for r in res]}  IGD@670 {[round(r['pol670'], 3) for r in res]}",
+            f"IGD@300 {[round(r['pol300'], 3) for r in res]}  IGD@670 {[round(r['pol670'], 3) for r in res]}  "
+            f"GD@670 (convergence only) {[round(r['gd670'], 3) for r in res]}",
             flush=True,
         )
 

@@ -57,7 +57,7 @@ class LoopSettings:
     min_cv_r2: float | None = None  # also require every metric's CV R² ≥ this to stop (None: paper)
     trust_radius_factor: float | None = None  # trust region: r = factor × median nearest-neighbour distance
     output_floor_margin: float | None = None  # predictions ≥ min(Y) − margin × range(Y) per metric (None: off)
-    polish: bool = False  # refine each front point along its own direction on the surrogate (optimise/polish.py)
+    polish: str = "off"  # off | final (the front the design is chosen from) | every_cycle (optimise/polish.py)
     infill_beta: float = 2.0  # optimistic infill: NSGA-III also on mean − beta × std (lower confidence bound)
 
 
@@ -96,6 +96,19 @@ def optimise_on(
     Y_train: np.ndarray | None = None,
 ) -> dict:
     """NSGA-III on the surrogate; front X, F (predicted), std where available."""
+    problem = surrogate_problem(model, lower, upper, limits, s, X_train, Y_train)
+    front = run_nsga3(
+        problem, population=s.population, generations=s.generations, partitions=s.partitions, seed=s.seed + 7919 * cycle
+    )
+    if s.polish == "every_cycle":
+        front = polished(model, front, problem)
+    _, std = model.predict(front["X"]) if len(front["X"]) else (None, None)
+    front["std"] = std
+    return front
+
+
+def surrogate_problem(model, lower, upper, limits, s: LoopSettings, X_train=None, Y_train=None) -> SurrogateProblem:
+    """The pymoo problem over ``model`` with the configured guards (limits, trust region, output floor)."""
     guards = {}
     if s.trust_radius_factor is not None and X_train is not None and len(X_train) > 1:
         guards = {"trust_points": X_train, "trust_radius": trust_radius(X_train, lower, upper, s.trust_radius_factor)}
@@ -103,19 +116,18 @@ def optimise_on(
         span = np.ptp(Y_train, axis=0)
         guards["output_floor"] = Y_train.min(axis=0) - s.output_floor_margin * span
         guards["output_scale"] = span
-    problem = SurrogateProblem(
+    return SurrogateProblem(
         model.predict, lower, upper, n_obj=len(limits), limits=limits if s.constraints else None, **guards
     )
-    front = run_nsga3(
-        problem, population=s.population, generations=s.generations, partitions=s.partitions, seed=s.seed + 7919 * cycle
-    )
-    if s.polish and len(front["X"]):
-        front["X"], front["F"], front["n_polished"] = polish_front(
-            model.predict, front["X"], front["F"], lower, upper, feasible=problem.feasible
-        )
-    _, std = model.predict(front["X"]) if len(front["X"]) else (None, None)
-    front["std"] = std
-    return front
+
+
+def polished(model, front: dict, problem: SurrogateProblem) -> dict:
+    """The front refined along each point's direction on ``model`` within ``problem``'s constraints."""
+    if not len(front["X"]):
+        return front
+    X, F, n = polish_front(model.predict, front["X"], front["F"], problem.xl, problem.xu, feasible=problem.feasible)
+    _, std = model.predict(X)
+    return {**front, "X": X, "F": F, "std": std, "n_polished": n}
 
 
 def optimistic_pool(model, lower, upper, limits, s: LoopSettings, cycle: int, X_train=None, Y_train=None) -> dict:
@@ -221,6 +233,14 @@ def run_loop(
             reason = f"every re-simulation of cycle {c} failed; see the failure reasons in the run store"
             break
     return {"converged": converged, "final_cycle": final, "reason": reason}
+
+
+def decision_front(model, front: dict, lower, upper, limits, s: LoopSettings, X_train=None, Y_train=None) -> dict:
+    """The front the design is chosen from: the final cycle's, polished on its surrogate when
+    ``s.polish == "final"`` (within the same guards as NSGA-III)."""
+    if s.polish != "final":
+        return front
+    return polished(model, front, surrogate_problem(model, lower, upper, limits, s, X_train, Y_train))
 
 
 def decide(front: dict, limits: np.ndarray, settings: LoopSettings) -> int:

@@ -150,10 +150,11 @@ class OptimiserSpec(Strict):
         gt=0,
         description="optimistic infill: half the picks come from NSGA-III on mean − beta × std (needs ensemble or gp)",
     )
-    polish: bool = Field(
-        False,
-        description="refine every front point along its own direction on the surrogate after NSGA-III "
-        "(kept only where all predicted metrics improve and every constraint holds)",
+    polish: Literal["off", "final", "every_cycle"] = Field(
+        "off",
+        description="refine front points along their own directions on the surrogate after NSGA-III "
+        "(kept only where all predicted metrics improve and every constraint holds): off, the final front "
+        "the design is chosen from, or every cycle's front",
     )
     criterion_pct: float = Field(35.0, gt=0)
     max_cycles: int = Field(25, ge=1)

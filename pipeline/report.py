@@ -225,10 +225,15 @@ def build_report(study) -> Path:
     model, front = None, None
     if cycles:
         last = cycles[-1]
-        fz = np.load(store.root / last["front_path"])
+        fz = np.load(store.root / ((chosen or {}).get("front_path") or last["front_path"]))  # polished if it was
         front = {"X": fz["X"], "F": fz["F"]}
         model = Surrogate.load(store.root / last["surrogate_path"], names_in=sp.names, lower=sp.lower, upper=sp.upper)
         doc.heading("Pareto front")
+        if "_polished" in str((chosen or {}).get("front_path")):
+            doc.para(
+                "The final front was polished on the surrogate (optimiser.polish: final): each NSGA-III point "
+                "moved along its own direction where every predicted metric improved; the design was chosen from it."
+            )
         doc.figure(
             figures.pareto_metrics(front["F"], limits, bvec, cvec),
             "pareto_front",

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from optimise.loop import LoopSettings, decide, run_loop
+from optimise.loop import LoopSettings, decide, decision_front, run_loop
 from sampling.cases import cases_hash, simulate_worst_case
 from sampling.designspace import DesignSpace
 from sampling.executors import DaskExecutor, LocalPool
@@ -310,6 +310,15 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
     chosen = None
     if final is not None:
         front = rec.load_front(final)
+        front_path = (rec.get_cycle(final) or {}).get("front_path")
+        if front is not None and len(front["F"]) and s.polish == "final":
+            X, Y = training_data(study)
+            model = rec.load_surrogate(final)
+            front = decision_front(model, front, study.space.lower, study.space.upper, study.limits, s, X, Y)
+            log(f"polished the final front: {front['n_polished']} of {len(front['F'])} points moved")
+            path = study.store.subdir("fronts") / f"front_cycle{final:03d}_polished.npz"
+            np.savez(path, X=front["X"], F=front["F"], std=np.zeros(0) if front["std"] is None else front["std"])
+            front_path = str(path.relative_to(study.store.root))
         if front is not None and len(front["F"]):
             i = decide(front, study.limits, s)
             x = front["X"][i]
@@ -323,6 +332,7 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
                 "status": row["status"],
                 "simulation_id": row["id"],
                 "method": s.decision_method,
+                "front_path": front_path,
             }
             study.store.set_meta("chosen", chosen)
     study.store.set_meta("loop", {**out, "wall_time_s": time.perf_counter() - t0})

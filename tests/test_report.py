@@ -28,7 +28,7 @@ SMALL = [
     "surrogate.kind=ensemble",
     "surrogate.ensemble_size=3",
     "optimiser.infill_strategy=optimistic",
-    "optimiser.polish=true",
+    "optimiser.polish=final",
 ]
 
 
@@ -132,6 +132,8 @@ def test_report_is_written_while_another_process_holds_the_run(report):
 
 def test_optimistic_pool_is_stored_and_its_picks_are_simulated(report):
     """The cycle's infill ids index the pool-then-front candidates; each picked design was simulated."""
+    import json
+
     import numpy as np
 
     from optimise.infill import candidates
@@ -143,7 +145,11 @@ def test_optimistic_pool_is_stored_and_its_picks_are_simulated(report):
     front = load_front_file(st.root / c["front_path"])
     Xc, _ = candidates(front)
     infill = [r for r in st.simulations() if r["origin"] == "infill" and r["cycle"] == 0]
+    chosen = json.loads(st.get_meta("chosen"))
     st.close()
+    # polish: final -> the design comes from the polished front, stored beside the cycle's own
+    assert chosen["front_path"].endswith("_polished.npz") and (st.root / chosen["front_path"]).exists()
+    assert "optimiser.polish: final" in report.read_text()
     assert len(front["pool_X"]) > 0 and len(c["infill_ids"]) == 3
     assert sum(i < len(front["pool_X"]) for i in c["infill_ids"]) == 1  # ⌊3/2⌋ from the pool
     assert len(infill) == 3
