@@ -288,3 +288,25 @@ def test_optimistic_infill_takes_half_from_the_lower_confidence_bound_pool():
     np.testing.assert_allclose(Xtr[-6:], Xc[idx])
     with pytest.raises(ValueError, match="optimistic infill needs"):
         _loop(*_setup(max_cycles=1)[:3], s, make)  # a single network has no std
+
+
+def test_final_polish_improves_predictions_within_the_trust_region():
+    from dataclasses import replace
+
+    from optimise.loop import decision_front, optimise_on, trust_radius
+
+    prob, rec, evaluator, s, make = _setup()
+    X = np.random.default_rng(5).uniform(0.0, 1.0, (60, 9))
+    Y = prob(X)
+    model = make().fit(X, Y)
+    s = replace(s, population=40, generations=20, trust_radius_factor=1.0, polish="final")
+    limits = np.full(5, 3.0)
+    front = optimise_on(model, prob.lower, prob.upper, limits, s, 0, X_train=X, Y_train=Y)
+    out = decision_front(model, front, prob.lower, prob.upper, limits, s, X, Y)
+    assert out["n_polished"] > 0
+    assert np.all(out["F"] <= front["F"] + 1e-12)  # no predicted metric got worse
+    np.testing.assert_allclose(out["F"], model.predict(out["X"])[0])
+    r = trust_radius(X, prob.lower, prob.upper, 1.0)
+    d = np.sqrt(((out["X"][:, None, :] - X[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
+    assert np.all(d <= r + 1e-9)
+    assert decision_front(model, front, prob.lower, prob.upper, limits, replace(s, polish="off"), X, Y) is front
