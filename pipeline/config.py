@@ -154,7 +154,8 @@ class OptimiserSpec(Strict):
         "off",
         description="refine front points along their own directions on the surrogate after NSGA-III "
         "(kept only where all predicted metrics improve and every constraint holds): off, the final front "
-        "the design is chosen from, or every cycle's front",
+        "the design is chosen from, or every cycle's front. Measured on shifted DTLZ2: helps once the surrogate is "
+        "accurate (670 evaluations), hurts with few data (300); see docs/benchmarks.md",
     )
     criterion_pct: float = Field(35.0, gt=0)
     max_cycles: int = Field(25, ge=1)
