@@ -4,7 +4,8 @@ spread, uncertainty and optimistic infill strategies; IGD and normalised hypervo
 front (re-evaluated on the true problem) at 300 and 670 evaluations, the IGD of the archive
 (the non-dominated set of every truly evaluated design, what a pysamoo/GPSAF result reports),
 the evaluations at which the 35 % criterion was first met, and the IGD of the measured front
-once polished on the final surrogate (optimise/polish.py; the loop's data unchanged), and the
+once polished on the final surrogate (optimise/loop.polished, as `polish: final` does; the loop's
+data unchanged), and the
 generational distance at 670 (how far the front's points lie from the true front: convergence
 without coverage; a perfect 210-point front has IGD 0.166 against the 1820 points used here).
 Objectives are shifted by +1 (DTLZ2's front touches 0).
@@ -28,8 +29,7 @@ sys.path.insert(0, str(ROOT))
 
 from optimise.criterion import accuracy_criterion  # noqa: E402
 from optimise.infill import candidates, select  # noqa: E402
-from optimise.loop import LoopSettings, optimise_on, optimistic_pool  # noqa: E402
-from optimise.polish import polish_front  # noqa: E402
+from optimise.loop import LoopSettings, optimise_on, optimistic_pool, polished, surrogate_problem  # noqa: E402
 from optimise.testproblems import ShiftedProblem  # noqa: E402
 from sampling.designspace import DesignSpace, Variable  # noqa: E402
 from sampling.lhs import latin_hypercube  # noqa: E402
@@ -103,7 +103,7 @@ def run(
         n = len(X)
         for mark in (300, budget):  # the front of the surrogate trained on the first `mark` evaluations
             if mark not in out and n >= mark:
-                Xp = polish_front(model.predict, front["X"], front["F"], prob.lower, prob.upper)[0]
+                Xp = polished(model, front, surrogate_problem(model, prob.lower, prob.upper, np.full(5, 3.0), ls))["X"]
                 out[mark] = (
                     *indicators(prob(front["X"]), pf),
                     archive_igd(Y, pf),

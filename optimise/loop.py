@@ -122,10 +122,15 @@ def surrogate_problem(model, lower, upper, limits, s: LoopSettings, X_train=None
 
 
 def polished(model, front: dict, problem: SurrogateProblem) -> dict:
-    """The front refined along each point's direction on ``model`` within ``problem``'s constraints."""
+    """The front refined along each point's direction on ``model`` within ``problem``'s constraints
+    and, for a surrogate with a std (ensemble, gp), never to where it is less certain."""
     if not len(front["X"]):
         return front
-    X, F, n = polish_front(model.predict, front["X"], front["F"], problem.xl, problem.xu, feasible=problem.feasible)
+    _, std0 = model.predict(front["X"][:1])
+    spread = None if std0 is None else (lambda Z: model.predict(Z)[1])
+    X, F, n = polish_front(
+        model.predict, front["X"], front["F"], problem.xl, problem.xu, feasible=problem.feasible, spread=spread
+    )
     _, std = model.predict(X)
     return {**front, "X": X, "F": F, "std": std, "n_polished": n}
 

@@ -28,6 +28,7 @@ def polish_front(
     max_iter: int = 1000,
     step: float = 1e-4,
     feasible=None,
+    spread=None,
 ) -> tuple[np.ndarray, np.ndarray, int]:
     """Refined (X, F) of the front (n, d), (n, m) and how many points moved.
 
@@ -35,6 +36,8 @@ def polish_front(
     point's own distance to z); ``rho``: augmentation weight; ``step``: finite-difference
     step as a fraction of each variable's range; ``feasible(X) -> (n,) bool``: the problem's
     constraints (limits, trust region, output floor); a refined point must meet them too.
+    ``spread(X) -> (n, m)``: the surrogate's predictive std; given, a point moves only where the
+    summed relative std is no larger than at its start (never to where the surrogate knows less).
     """
     X, F = np.asarray(X, dtype=float), np.asarray(F, dtype=float)
     n, d = X.shape
@@ -65,6 +68,12 @@ def polish_front(
     better = np.all(Fn <= F, axis=1) & np.any(Fn < F, axis=1)
     if feasible is not None:
         better &= feasible(Xn)
+    if spread is not None:
+
+        def rel(Z, FZ):
+            return (spread(Z) / np.maximum(np.abs(FZ), 1e-12)).sum(axis=1)
+
+        better &= rel(Xn, Fn) <= rel(X, F)
     X_out, F_out = X.copy(), F.copy()
     X_out[better], F_out[better] = Xn[better], Fn[better]
     return X_out, F_out, int(better.sum())
