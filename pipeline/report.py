@@ -225,8 +225,8 @@ def build_report(study) -> Path:
     model, front = None, None
     if cycles:
         last = cycles[-1]
-        fz = np.load(store.root / ((chosen or {}).get("front_path") or last["front_path"]))  # polished if it was
-        front = {"X": fz["X"], "F": fz["F"]}
+        # the front the design was chosen from (the polished one with optimiser.polish: final)
+        front = load_front_file(store.root / ((chosen or {}).get("front_path") or last["front_path"]))
         model = Surrogate.load(store.root / last["surrogate_path"], names_in=sp.names, lower=sp.lower, upper=sp.upper)
         doc.heading("Pareto front")
         if "_polished" in str((chosen or {}).get("front_path")):

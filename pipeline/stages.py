@@ -232,14 +232,18 @@ class StoreRecorder:
         return load_front_file(self.study.store.root / rec["front_path"])
 
     def save_front(self, cycle, front) -> str:
-        path = self.study.store.subdir("fronts") / f"front_cycle{cycle:03d}.npz"
-        std = front.get("std")
-        pool = {k: front[k] for k in POOL_KEYS if front.get(k) is not None}
-        np.savez(path, X=front["X"], F=front["F"], std=np.zeros(0) if std is None else std, **pool)
-        return str(path.relative_to(self.study.store.root))
+        return save_front_file(self.study.store.subdir("fronts") / f"front_cycle{cycle:03d}.npz", front, self.study)
 
 
 POOL_KEYS = ("pool_X", "pool_F", "pool_lcb")  # the optimistic infill's candidates, stored with the front
+
+
+def save_front_file(path: Path, front: dict, study: Study) -> str:
+    """Write a front (X, F, std and any pool) to ``path``; its path relative to the run directory."""
+    std = front.get("std")
+    pool = {k: front[k] for k in POOL_KEYS if front.get(k) is not None}
+    np.savez(path, X=front["X"], F=front["F"], std=np.zeros(0) if std is None else std, **pool)
+    return str(path.relative_to(study.store.root))
 
 
 def load_front_file(path: Path) -> dict:
@@ -316,9 +320,9 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
             model = rec.load_surrogate(final)
             front = decision_front(model, front, study.space.lower, study.space.upper, study.limits, s, X, Y)
             log(f"polished the final front: {front['n_polished']} of {len(front['F'])} points moved")
-            path = study.store.subdir("fronts") / f"front_cycle{final:03d}_polished.npz"
-            np.savez(path, X=front["X"], F=front["F"], std=np.zeros(0) if front["std"] is None else front["std"])
-            front_path = str(path.relative_to(study.store.root))
+            front_path = save_front_file(
+                study.store.subdir("fronts") / f"front_cycle{final:03d}_polished.npz", front, study
+            )
         if front is not None and len(front["F"]):
             i = decide(front, study.limits, s)
             x = front["X"][i]
