@@ -103,7 +103,8 @@ def run(
         n = len(X)
         for mark in (300, budget):  # the front of the surrogate trained on the first `mark` evaluations
             if mark not in out and n >= mark:
-                Xp = polished(model, front, surrogate_problem(model, prob.lower, prob.upper, np.full(5, 3.0), ls))["X"]
+                problem = surrogate_problem(model, prob.lower, prob.upper, np.full(5, 3.0), ls)
+                Xp = polished(model, front, problem, X)["X"]
                 out[mark] = (
                     *indicators(prob(front["X"]), pf),
                     archive_igd(Y, pf),

@@ -101,7 +101,7 @@ def optimise_on(
         problem, population=s.population, generations=s.generations, partitions=s.partitions, seed=s.seed + 7919 * cycle
     )
     if s.polish == "every_cycle":
-        front = polished(model, front, problem)
+        front = polished(model, front, problem, X_train)
     _, std = model.predict(front["X"]) if len(front["X"]) else (None, None)
     front["std"] = std
     return front
@@ -121,15 +121,13 @@ def surrogate_problem(model, lower, upper, limits, s: LoopSettings, X_train=None
     )
 
 
-def polished(model, front: dict, problem: SurrogateProblem) -> dict:
-    """The front refined along each point's direction on ``model`` within ``problem``'s constraints
-    and, for a surrogate with a std (ensemble, gp), never to where it is less certain."""
+def polished(model, front: dict, problem: SurrogateProblem, X_train: np.ndarray | None = None) -> dict:
+    """The front refined along each point's direction on ``model`` within ``problem``'s constraints,
+    no point moving farther from the simulated designs ``X_train`` than it started."""
     if not len(front["X"]):
         return front
-    _, std0 = model.predict(front["X"][:1])
-    spread = None if std0 is None else (lambda Z: model.predict(Z)[1])
     X, F, n = polish_front(
-        model.predict, front["X"], front["F"], problem.xl, problem.xu, feasible=problem.feasible, spread=spread
+        model.predict, front["X"], front["F"], problem.xl, problem.xu, feasible=problem.feasible, data=X_train
     )
     _, std = model.predict(X)
     return {**front, "X": X, "F": F, "std": std, "n_polished": n}
@@ -245,7 +243,7 @@ def decision_front(model, front: dict, lower, upper, limits, s: LoopSettings, X_
     ``s.polish == "final"`` (within the same guards as NSGA-III)."""
     if s.polish != "final":
         return front
-    return polished(model, front, surrogate_problem(model, lower, upper, limits, s, X_train, Y_train))
+    return polished(model, front, surrogate_problem(model, lower, upper, limits, s, X_train, Y_train), X_train)
 
 
 def decide(front: dict, limits: np.ndarray, settings: LoopSettings) -> int:

@@ -8,6 +8,12 @@ scalarising function along its own ray from a reference point z below the front,
 ``max_i (f_i(x) − z_i)/(F0_i − z_i)`` (smoothed, augmented), by L-BFGS-B on all points at
 once with finite-difference gradients. A value below 1 means every predicted metric is
 smaller than at x0: a point replaces x0 only if it dominates it in prediction.
+
+Given the simulated designs, a point also moves only as far as it stays as near to them as it
+started (nearest-neighbour distance in the unit cube): the move is cut back to ½, ¼ or ⅛ of
+the way until it does, or dropped. Where no design was simulated the surrogate's errors are
+what the refinement would find (measured on shifted DTLZ2 with 300 evaluations); near the data
+it moves points to the front (docs/benchmarks.md).
 """
 
 from __future__ import annotations
@@ -28,7 +34,8 @@ def polish_front(
     max_iter: int = 1000,
     step: float = 1e-4,
     feasible=None,
-    spread=None,
+    data: np.ndarray | None = None,
+    cuts: tuple[float, ...] = (1.0, 0.5, 0.25, 0.125),
 ) -> tuple[np.ndarray, np.ndarray, int]:
     """Refined (X, F) of the front (n, d), (n, m) and how many points moved.
 
@@ -36,8 +43,9 @@ def polish_front(
     point's own distance to z); ``rho``: augmentation weight; ``step``: finite-difference
     step as a fraction of each variable's range; ``feasible(X) -> (n,) bool``: the problem's
     constraints (limits, trust region, output floor); a refined point must meet them too.
-    ``spread(X) -> (n, m)``: the surrogate's predictive std; given, a point moves only where the
-    summed relative std is no larger than at its start (never to where the surrogate knows less).
+    ``data`` (N, d): the simulated designs; given, a moved point must lie no farther from its
+    nearest one than its start did. ``cuts``: the fractions of the move tried, the largest that
+    passes every check is kept.
     """
     X, F = np.asarray(X, dtype=float), np.asarray(F, dtype=float)
     n, d = X.shape
@@ -64,16 +72,23 @@ def polish_front(
         fun, u0.ravel(), jac=True, method="L-BFGS-B", bounds=[(0.0, 1.0)] * (n * d), options={"maxiter": max_iter}
     )
     Xn = lo + res.x.reshape(n, d) * span
-    Fn = predict(Xn)[0]
-    better = np.all(Fn <= F, axis=1) & np.any(Fn < F, axis=1)
-    if feasible is not None:
-        better &= feasible(Xn)
-    if spread is not None:
+    U = None if data is None or not len(data) else (np.asarray(data, dtype=float) - lo) / span
 
-        def rel(Z, FZ):
-            return (spread(Z) / np.maximum(np.abs(FZ), 1e-12)).sum(axis=1)
+    def nearest(Z: np.ndarray) -> np.ndarray:
+        u = (Z - lo) / span
+        return np.sqrt(((u[:, None, :] - U[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
 
-        better &= rel(Xn, Fn) <= rel(X, F)
+    d0 = None if U is None else nearest(X)
     X_out, F_out = X.copy(), F.copy()
-    X_out[better], F_out[better] = Xn[better], Fn[better]
-    return X_out, F_out, int(better.sum())
+    done = np.zeros(n, dtype=bool)
+    for t in sorted(cuts, reverse=True):
+        Xt = X + t * (Xn - X)
+        Ft = predict(Xt)[0]
+        ok = ~done & np.all(Ft <= F, axis=1) & np.any(Ft < F, axis=1)
+        if feasible is not None:
+            ok &= feasible(Xt)
+        if d0 is not None:
+            ok &= nearest(Xt) <= d0 + 1e-12
+        X_out[ok], F_out[ok] = Xt[ok], Ft[ok]
+        done |= ok
+    return X_out, F_out, int(done.sum())

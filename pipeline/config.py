@@ -153,9 +153,10 @@ class OptimiserSpec(Strict):
     polish: Literal["off", "final", "every_cycle"] = Field(
         "off",
         description="refine front points along their own directions on the surrogate after NSGA-III "
-        "(kept only where all predicted metrics improve and every constraint holds): off, the final front "
-        "the design is chosen from, or every cycle's front. Measured on shifted DTLZ2: helps once the surrogate is "
-        "accurate (670 evaluations), hurts with few data (300); see docs/benchmarks.md",
+        "(kept only where all predicted metrics improve, every constraint holds and the point ends no farther "
+        "from the simulated designs than it started): off, the final front the design is chosen from, or every "
+        "cycle's front. Measured on shifted DTLZ2: IGD -0.011 at 670 evaluations, -0.002 at 300; with very few "
+        "samples it drives designs to bounds; see docs/benchmarks.md",
     )
     criterion_pct: float = Field(35.0, gt=0)
     max_cycles: int = Field(25, ge=1)

@@ -232,7 +232,8 @@ def build_report(study) -> Path:
         if "_polished" in str((chosen or {}).get("front_path")):
             doc.para(
                 "The final front was polished on the surrogate (optimiser.polish: final): each NSGA-III point "
-                "moved along its own direction where every predicted metric improved; the design was chosen from it."
+                "moved along its own direction where every predicted metric improved, no farther from the simulated "
+                "designs than it started; the design was chosen from it."
             )
         doc.figure(
             figures.pareto_metrics(front["F"], limits, bvec, cvec),

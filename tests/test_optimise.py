@@ -246,6 +246,21 @@ def test_polish_moves_front_points_onto_the_true_front_of_an_exact_model():
     # a constraint that refuses every new point leaves the front as it was
     Xr, Fr, moved_r = polish_front(exact, X, F, prob.lower, prob.upper, feasible=lambda Z: np.zeros(len(Z), bool))
     assert moved_r == 0 and np.array_equal(Xr, X) and np.array_equal(Fr, F)
+    # with simulated designs, no point ends farther from its nearest one than it started;
+    # a front made of simulated designs stays where it is
+    data = np.random.default_rng(6).uniform(0.0, 1.0, (40, 9))
+
+    def nearest(Z):
+        return np.sqrt(((Z[:, None, :] - data[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
+
+    Xd, Fd, moved_d = polish_front(exact, X, F, prob.lower, prob.upper, data=data)
+    assert 0 < moved_d < moved
+    assert np.all(nearest(Xd) <= nearest(X) + 1e-12)
+    assert np.all(Fd <= F + 1e-12)
+    cut = ~np.all(np.isclose(Xd, X), axis=1) & ~np.all(np.isclose(Xd, Xp), axis=1)
+    assert cut.any()  # some moves were cut back part of the way rather than dropped
+    Xs, _, moved_s = polish_front(exact, X, F, prob.lower, prob.upper, data=X)
+    assert moved_s == 0 and np.array_equal(Xs, X)
 
 
 def test_optimistic_infill_takes_half_from_the_lower_confidence_bound_pool():
