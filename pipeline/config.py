@@ -155,8 +155,8 @@ class OptimiserSpec(Strict):
         description="refine front points along their own directions on the surrogate after NSGA-III "
         "(kept only where all predicted metrics improve, every constraint holds and the point ends no farther "
         "from the simulated designs than it started): off, the final front the design is chosen from, or every "
-        "cycle's front. Measured on shifted DTLZ2: IGD -0.011 at 670 evaluations, -0.002 at 300; with very few "
-        "samples it drives designs to bounds; see docs/benchmarks.md",
+        "cycle's front. Measured on shifted DTLZ2 (medians of 20 seeds): IGD -0.010 at 670 evaluations, -0.005 at "
+        "300; on the real paper study it changed the decision for predicted gains of 0.1 %; see docs/benchmarks.md",
     )
     criterion_pct: float = Field(35.0, gt=0)
     max_cycles: int = Field(25, ge=1)
