@@ -230,9 +230,12 @@ def build_report(study) -> Path:
         model = Surrogate.load(store.root / last["surrogate_path"], names_in=sp.names, lower=sp.lower, upper=sp.upper)
         doc.heading("Pareto front")
         if "_polished" in str((chosen or {}).get("front_path")):
+            raw = load_front_file(store.root / last["front_path"])["X"]
+            moved = int((~np.all(np.isclose(front["X"], raw), axis=1)).sum()) if raw.shape == front["X"].shape else None
             doc.para(
-                "The final front was polished on the surrogate (optimiser.polish: final): each NSGA-III point "
-                "moved along its own direction where every predicted metric improved, no farther from the simulated "
+                f"The final front was polished on the surrogate (optimiser.polish: final): "
+                f"{'some' if moved is None else f'{moved} of {len(raw)}'} NSGA-III points moved along their own "
+                "directions, each only where every predicted metric improved and no farther from the simulated "
                 "designs than it started; the design was chosen from it."
             )
         doc.figure(

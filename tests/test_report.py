@@ -150,6 +150,9 @@ def test_optimistic_pool_is_stored_and_its_picks_are_simulated(report):
     # polish: final -> the design comes from the polished front, stored beside the cycle's own
     assert chosen["front_path"].endswith("_polished.npz") and (st.root / chosen["front_path"]).exists()
     assert "optimiser.polish: final" in report.read_text()
+    polished = load_front_file(st.root / chosen["front_path"])
+    moved = int((~np.all(np.isclose(polished["X"], front["X"]), axis=1)).sum())
+    assert f"{moved} of {len(front['X'])} NSGA-III points moved" in report.read_text()
     assert len(front["pool_X"]) > 0 and len(c["infill_ids"]) == 3
     assert sum(i < len(front["pool_X"]) for i in c["infill_ids"]) == 1  # ⌊3/2⌋ from the pool
     assert len(infill) == 3
