@@ -22,7 +22,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 
-def polish_front(
+def descend(
     predict,
     X: np.ndarray,
     F: np.ndarray,
@@ -33,24 +33,15 @@ def polish_front(
     rho: float = 1e-3,
     max_iter: int = 1000,
     step: float = 1e-4,
-    feasible=None,
-    data: np.ndarray | None = None,
-    cuts: tuple[float, ...] = (1.0, 0.5, 0.25, 0.125),
-) -> tuple[np.ndarray, np.ndarray, int]:
-    """Refined (X, F) of the front (n, d), (n, m) and how many points moved.
+) -> np.ndarray:
+    """Where each front point (X (n, d), predicted F (n, m)) ends when moved along its own ray:
+    L-BFGS-B on the smoothed augmented achievement function, all points at once, no checks.
 
     ``predict(X) -> (mean, std)``; ``tau``: smoothing of the max (in ASF units, 1 = the
     point's own distance to z); ``rho``: augmentation weight; ``step``: finite-difference
-    step as a fraction of each variable's range; ``feasible(X) -> (n,) bool``: the problem's
-    constraints (limits, trust region, output floor); a refined point must meet them too.
-    ``data`` (N, d): the simulated designs; given, a moved point must lie no farther from its
-    nearest one than its start did. ``cuts``: the fractions of the move tried, the largest that
-    passes every check is kept.
+    step as a fraction of each variable's range.
     """
-    X, F = np.asarray(X, dtype=float), np.asarray(F, dtype=float)
     n, d = X.shape
-    if n == 0:
-        return X, F, 0
     lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
     span = hi - lo
     z = F.min(axis=0) - 0.05 * np.where(np.ptp(F, axis=0) > 0, np.ptp(F, axis=0), 1.0)
@@ -71,14 +62,43 @@ def polish_front(
     res = minimize(
         fun, u0.ravel(), jac=True, method="L-BFGS-B", bounds=[(0.0, 1.0)] * (n * d), options={"maxiter": max_iter}
     )
-    Xn = lo + res.x.reshape(n, d) * span
-    U = None if data is None or not len(data) else (np.asarray(data, dtype=float) - lo) / span
+    return lo + res.x.reshape(n, d) * span
 
-    def nearest(Z: np.ndarray) -> np.ndarray:
-        u = (Z - lo) / span
-        return np.sqrt(((u[:, None, :] - U[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
 
-    d0 = None if U is None else nearest(X)
+def nearest_distance(Z: np.ndarray, data: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """Distance (unit cube) from each row of Z to its nearest row of ``data``."""
+    span = np.asarray(upper, dtype=float) - np.asarray(lower, dtype=float)
+    u, U = (np.asarray(Z) - lower) / span, (np.asarray(data) - lower) / span
+    return np.sqrt(((u[:, None, :] - U[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
+
+
+def polish_front(
+    predict,
+    X: np.ndarray,
+    F: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    *,
+    feasible=None,
+    data: np.ndarray | None = None,
+    cuts: tuple[float, ...] = (1.0, 0.5, 0.25, 0.125),
+    **descent,
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """Refined (X, F) of the front (n, d), (n, m) and how many points moved.
+
+    ``predict(X) -> (mean, std)``; ``feasible(X) -> (n,) bool``: the problem's constraints
+    (limits, trust region, output floor); a refined point must meet them too. ``data`` (N, d):
+    the simulated designs; given, a moved point must lie no farther from its nearest one than its
+    start did. ``cuts``: the fractions of the move tried, the largest that passes every check is
+    kept. ``descent``: options of ``descend`` (tau, rho, max_iter, step).
+    """
+    X, F = np.asarray(X, dtype=float), np.asarray(F, dtype=float)
+    n = len(X)
+    if n == 0:
+        return X, F, 0
+    Xn = descend(predict, X, F, lower, upper, **descent)
+    guard = data is not None and len(data) > 0
+    d0 = nearest_distance(X, data, lower, upper) if guard else None
     X_out, F_out = X.copy(), F.copy()
     done = np.zeros(n, dtype=bool)
     for t in sorted(cuts, reverse=True):
@@ -87,8 +107,8 @@ def polish_front(
         ok = ~done & np.all(Ft <= F, axis=1) & np.any(Ft < F, axis=1)
         if feasible is not None:
             ok &= feasible(Xt)
-        if d0 is not None:
-            ok &= nearest(Xt) <= d0 + 1e-12
+        if guard:
+            ok &= nearest_distance(Xt, data, lower, upper) <= d0 + 1e-12
         X_out[ok], F_out[ok] = Xt[ok], Ft[ok]
         done |= ok
     return X_out, F_out, int(done.sum())
