@@ -159,3 +159,34 @@ def test_optimistic_pool_is_stored_and_its_picks_are_simulated(report):
     simulated = np.array([list(r["design"].values()) for r in infill])  # stored in the design space's order
     for i in c["infill_ids"]:
         assert np.abs(simulated - Xc[i]).max(axis=1).min() < 1e-9 * np.abs(Xc[i]).max()
+
+
+def test_final_polish_is_guarded_by_the_final_surrogates_training_data(report):
+    """The polished front keeps every moved point no farther from the designs the final surrogate
+    was trained on than it started; the cycle's own re-simulations are not part of that data, so a
+    re-simulated front point may still move."""
+    import json
+
+    import numpy as np
+
+    from optimise.polish import nearest_distance
+    from pipeline.config import load as load_config
+    from pipeline.stages import load_front_file
+    from pipeline.store import RunStore
+
+    st = RunStore(report.parent.parent, writer=False, create=False)
+    c = st.cycles()[0]
+    raw = load_front_file(st.root / c["front_path"])
+    polished = load_front_file(st.root / json.loads(st.get_meta("chosen"))["front_path"])
+    rows = [r for r in st.simulations("WHERE status = 'ok'") if r["origin"] != "single"]
+    st.close()
+    space = load_config(CONFIGS / "quick.yaml", SMALL).experiment.design_space_obj()
+    trained_on = np.array([space.vector(r["design"], check_bounds=False) for r in rows[: c["n_train"]]])
+    moved = ~np.all(np.isclose(polished["X"], raw["X"]), axis=1)
+    assert moved.any()
+    d0 = nearest_distance(raw["X"], trained_on, space.lower, space.upper)
+    d1 = nearest_distance(polished["X"], trained_on, space.lower, space.upper)
+    assert np.all(d1[moved] <= d0[moved] + 1e-12)
+    n_pool = len(raw["pool_X"])
+    resimulated = [i - n_pool for i in c["infill_ids"] if i >= n_pool]
+    assert resimulated and moved[resimulated].any()
