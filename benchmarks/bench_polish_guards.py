@@ -30,7 +30,8 @@ sys.path.insert(0, str(ROOT))
 
 from optimise.infill import candidates, select  # noqa: E402
 from optimise.loop import LoopSettings, optimise_on, surrogate_problem  # noqa: E402
-from optimise.polish import descend, nearest_distance, polish_front  # noqa: E402
+from optimise.polish import descend, polish_front  # noqa: E402
+from optimise.problem import nearest_distance  # noqa: E402
 from optimise.testproblems import ShiftedProblem  # noqa: E402
 from sampling.designspace import DesignSpace, Variable  # noqa: E402
 from sampling.lhs import latin_hypercube  # noqa: E402

@@ -21,6 +21,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import minimize
 
+from .problem import nearest_distance
+
 
 def descend(
     predict,
@@ -63,13 +65,6 @@ def descend(
         fun, u0.ravel(), jac=True, method="L-BFGS-B", bounds=[(0.0, 1.0)] * (n * d), options={"maxiter": max_iter}
     )
     return lo + res.x.reshape(n, d) * span
-
-
-def nearest_distance(Z: np.ndarray, data: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """Distance (unit cube) from each row of Z to its nearest row of ``data``."""
-    span = np.asarray(upper, dtype=float) - np.asarray(lower, dtype=float)
-    u, U = (np.asarray(Z) - lower) / span, (np.asarray(data) - lower) / span
-    return np.sqrt(((u[:, None, :] - U[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
 
 
 def polish_front(

@@ -6,6 +6,14 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 
+def nearest_distance(Z: np.ndarray, data: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """Distance (unit cube of ``lower``..``upper``) from each row of Z to its nearest row of ``data``."""
+    lo = np.asarray(lower, dtype=float)
+    span = np.asarray(upper, dtype=float) - lo
+    u, U = (np.asarray(Z, dtype=float) - lo) / span, (np.asarray(data, dtype=float) - lo) / span
+    return np.sqrt(((u[:, None, :] - U[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
+
+
 class SurrogateProblem(Problem):
     """Minimise the surrogate's predicted metrics over the box ``lower``..``upper`` (d,).
 
@@ -35,10 +43,7 @@ class SurrogateProblem(Problem):
         self._lo, self._hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
         self._trust = None
         if trust_points is not None and trust_radius is not None:
-            self._trust = (
-                (np.asarray(trust_points, dtype=float) - self._lo) / (self._hi - self._lo),
-                float(trust_radius),
-            )
+            self._trust = (np.asarray(trust_points, dtype=float), float(trust_radius))
         self._floor = None
         if output_floor is not None:
             scale = np.ones(n_obj) if output_scale is None else np.asarray(output_scale, dtype=float)
@@ -55,9 +60,7 @@ class SurrogateProblem(Problem):
             g.append(mean / self._limits - 1.0)
         if self._trust is not None:
             pts, r = self._trust
-            u = (x - self._lo) / (self._hi - self._lo)
-            d = np.sqrt(((u[:, None, :] - pts[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
-            g.append((d - r)[:, None])
+            g.append((nearest_distance(x, pts, self._lo, self._hi) - r)[:, None])
         if self._floor is not None:
             floor, scale = self._floor
             g.append((floor - mean) / scale)

@@ -230,11 +230,11 @@ def build_report(study) -> Path:
         model = Surrogate.load(store.root / last["surrogate_path"], names_in=sp.names, lower=sp.lower, upper=sp.upper)
         doc.heading("Pareto front")
         if "_polished" in str((chosen or {}).get("front_path")):
-            raw = load_front_file(store.root / last["front_path"])["X"]
-            moved = int((~np.all(np.isclose(front["X"], raw), axis=1)).sum()) if raw.shape == front["X"].shape else None
+            raw = load_front_file(store.root / last["front_path"])["X"]  # the polish keeps each point's row
+            moved = int((~np.all(np.isclose(front["X"], raw), axis=1)).sum())
             doc.para(
                 f"The final front was polished on the surrogate (optimiser.polish: final): "
-                f"{'some' if moved is None else f'{moved} of {len(raw)}'} NSGA-III points moved along their own "
+                f"{moved} of {len(raw)} NSGA-III points moved along their own "
                 "directions, each only where every predicted metric improved and no farther from the simulated "
                 "designs than it started; the design was chosen from it."
             )

@@ -314,12 +314,13 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
     chosen = None
     if final is not None:
         front = rec.load_front(final)
-        front_path = (rec.get_cycle(final) or {}).get("front_path")
+        final_rec = rec.get_cycle(final) or {}
+        front_path = final_rec.get("front_path")
         if front is not None and len(front["F"]) and s.polish == "final":
             # the guards (distance to data, trust region, output floor) see what the final surrogate
             # was trained on, as NSGA-III did in that cycle, not the cycle's own re-simulations
             X, Y = training_data(study)
-            n_train = (rec.get_cycle(final) or {}).get("n_train") or len(X)
+            n_train = final_rec.get("n_train") or len(X)
             X, Y = X[:n_train], Y[:n_train]
             model = rec.load_surrogate(final)
             front = decision_front(model, front, study.space.lower, study.space.upper, study.limits, s, X, Y)

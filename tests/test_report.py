@@ -169,7 +169,7 @@ def test_final_polish_is_guarded_by_the_final_surrogates_training_data(report):
 
     import numpy as np
 
-    from optimise.polish import nearest_distance
+    from optimise.problem import nearest_distance
     from pipeline.config import load as load_config
     from pipeline.stages import load_front_file
     from pipeline.store import RunStore
