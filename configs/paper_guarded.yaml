@@ -6,6 +6,12 @@
 # safe as the benchmark (docs/paper-study.md); on shifted DTLZ2 uncertainty infill beat random
 # infill at 300 evaluations. The trust region (optimiser.trust_radius_factor) is left off: it made
 # no difference beyond seed-to-seed spread there.
+# The design is chosen on simulations, not predictions: the 5 best predicted front designs are
+# simulated (free when the loop already did) and compete with every design simulated before
+# (optimiser.decision). On shifted DTLZ2 (20 seeds, benchmarks/bench_decision.py) that gave a
+# better true choice than the prediction's favourite in 17 of 20 seeds at 670 evaluations; on the
+# stored real study it chose a design better than the benchmark in all five metrics, where the
+# choice on prediction was worse in P (docs/paper-study.md).
 # Same scenario, samples and budgets as paper.yaml; only the surrogate and the loop differ.
 extends: paper.yaml
 name: paper-guarded
@@ -19,3 +25,4 @@ surrogate:
 optimiser:
   infill_strategy: uncertainty
   min_cv_r2: 0.5
+  decision: {method: min_worst_ratio, confirm: 5, include_simulated: true}

@@ -5,28 +5,63 @@ from __future__ import annotations
 import numpy as np
 
 
-def choose(F: np.ndarray, limits: np.ndarray, method: str, weights: np.ndarray | None = None) -> int:
-    """Index of the preferred row of ``F`` (n, m), each metric divided by its limit first.
+def scores(
+    F: np.ndarray,
+    limits: np.ndarray,
+    method: str,
+    weights: np.ndarray | None = None,
+    reference: np.ndarray | None = None,
+) -> np.ndarray:
+    """Preference score (n,) of each row of ``F`` (n, m), lower preferred, each metric divided by its limit.
 
-    min_worst_ratio: smallest worst metric/limit ratio (the most balanced safety margin);
-    asf: achievement scalarisation towards the ideal point with ``weights``;
-    pseudo_weights: pymoo's pseudo-weights closest to ``weights``.
+    min_worst_ratio: the worst metric/limit ratio (the most balanced safety margin);
+    asf: achievement scalarisation towards the ideal point with ``weights`` (pymoo's ASF);
+    pseudo_weights: L1 distance of the row's pseudo-weights to ``weights`` (pymoo's PseudoWeights).
+    asf and pseudo_weights normalise by the ideal and nadir of ``reference`` (default ``F``), so that
+    rows not in it (a front's designs re-simulated) are scored on the front's scale.
     """
-    R = F / limits
+    R = np.atleast_2d(F) / limits
     if method == "min_worst_ratio":
-        return int(np.argmin(R.max(axis=1)))
-    w = np.full(F.shape[1], 1.0 / F.shape[1]) if weights is None else np.asarray(weights, float)
+        return R.max(axis=1)
+    w = np.full(R.shape[1], 1.0 / R.shape[1]) if weights is None else np.asarray(weights, float)
+    Rref = R if reference is None else np.atleast_2d(reference) / limits
+    ideal, nadir = Rref.min(axis=0), Rref.max(axis=0)
+    span = np.where(nadir > ideal, nadir - ideal, 1.0)
     if method == "asf":
         from pymoo.decomposition.asf import ASF
 
-        ideal, nadir = R.min(axis=0), R.max(axis=0)
-        Z = (R - ideal) / np.where(nadir > ideal, nadir - ideal, 1.0)
-        return int(ASF().do(Z, 1.0 / np.maximum(w, 1e-12)).argmin())
+        return ASF().do((R - ideal) / span, 1.0 / np.maximum(w, 1e-12))
     if method == "pseudo_weights":
-        from pymoo.mcdm.pseudo_weights import PseudoWeights
-
-        return int(PseudoWeights(w).do(R))
+        pw = (nadir - R) / span
+        total = pw.sum(axis=1, keepdims=True)
+        pw = pw / np.where(total != 0, total, 1.0)
+        return np.abs(pw - w).sum(axis=1)
     raise ValueError(f"unknown decision method {method!r}")
+
+
+def choose(F: np.ndarray, limits: np.ndarray, method: str, weights: np.ndarray | None = None) -> int:
+    """Index of the preferred row of ``F`` (n, m) by ``scores``."""
+    return int(np.argmin(scores(F, limits, method, weights)))
+
+
+def shortlist(F: np.ndarray, limits: np.ndarray, method: str, weights: np.ndarray | None, n: int) -> np.ndarray:
+    """Indices of the ``n`` best-scored rows of ``F``, best first (ties in row order)."""
+    return np.argsort(scores(F, limits, method, weights), kind="stable")[: max(1, n)]
+
+
+def confirm(
+    F_sim: np.ndarray, F_front: np.ndarray, limits: np.ndarray, method: str, weights: np.ndarray | None = None
+) -> int | None:
+    """Index of the preferred row of the simulated metrics ``F_sim`` (c, m) of shortlisted designs,
+    scored on the scale of the predicted front ``F_front``; rows with a non-finite metric (failed
+    simulations) are excluded. None when every simulation failed."""
+    F_sim = np.atleast_2d(np.asarray(F_sim, float))
+    ok = np.isfinite(F_sim).all(axis=1)
+    if not ok.any():
+        return None
+    s = np.full(len(F_sim), np.inf)
+    s[ok] = scores(F_sim[ok], limits, method, weights, reference=F_front)
+    return int(np.argmin(s))
 
 
 def hypervolume(F: np.ndarray, limits: np.ndarray) -> float:

@@ -17,7 +17,7 @@ from typing import Protocol
 import numpy as np
 
 from .criterion import accuracy_criterion
-from .decision import choose, hypervolume
+from .decision import confirm, hypervolume, scores, shortlist
 from .infill import candidates, select
 from .nsga import run_nsga3
 from .polish import polish_front
@@ -59,6 +59,8 @@ class LoopSettings:
     output_floor_margin: float | None = None  # predictions ≥ min(Y) − margin × range(Y) per metric (None: off)
     polish: str = "off"  # off | final (the front the design is chosen from) | every_cycle (optimise/polish.py)
     infill_beta: float = 2.0  # optimistic infill: NSGA-III also on mean − beta × std (lower confidence bound)
+    decision_confirm: int = 1  # simulate this many best-predicted front designs, choose on the simulations
+    decision_include_simulated: bool = False  # the designs already simulated compete in the decision too
 
 
 POOL_CYCLE_OFFSET = 5000  # the optimistic pool's NSGA-III draws from a seed stream of its own
@@ -246,5 +248,43 @@ def decision_front(model, front: dict, lower, upper, limits, s: LoopSettings, X_
     return polished(model, front, surrogate_problem(model, lower, upper, limits, s, X_train, Y_train), X_train)
 
 
-def decide(front: dict, limits: np.ndarray, settings: LoopSettings) -> int:
-    return choose(front["F"], limits, settings.decision_method, np.asarray(settings.decision_weights))
+def decide(front: dict, limits: np.ndarray, s: LoopSettings, evaluate, data=None) -> dict:
+    """Choose the design from ``front`` by the configured preference and simulate it.
+
+    The ``s.decision_confirm`` best rows by predicted metrics are simulated (``evaluate(X) -> (c, m)``,
+    NaN rows where a simulation failed) and the best simulated one is chosen, scored on the predicted
+    front's scale; with 1 (the paper) that is the best predicted row. When every simulation fails the
+    best predicted row is kept. With ``s.decision_include_simulated`` the designs already simulated,
+    ``data`` = (X (n, d), Y (n, m)), compete on their simulated metrics too and one of them is chosen
+    when it scores strictly better than the shortlist's best.
+
+    Returns {"index" (front row, or None when a design of ``data`` was chosen), "data_index" (row of
+    ``data`` or None), "x" (d,), "shortlist" (front rows, best predicted first), "simulated" (c, m),
+    "pick" (position of the shortlist's best simulated row), "score_predicted", "score_simulated" (c,)
+    (NaN where the simulation failed), "score" (the chosen design's simulated score, NaN if failed)}.
+    """
+    w = np.asarray(s.decision_weights)
+    idx = shortlist(front["F"], limits, s.decision_method, w, s.decision_confirm)
+    Y = np.asarray(evaluate(front["X"][idx]), float).reshape(len(idx), -1)
+    j = confirm(Y, front["F"], limits, s.decision_method, w)
+    j = 0 if j is None else j
+    score_sim = scores(Y, limits, s.decision_method, w, front["F"])
+    out = {
+        "index": int(idx[j]),
+        "data_index": None,
+        "x": front["X"][idx[j]],
+        "shortlist": idx,
+        "simulated": Y,
+        "pick": j,
+        "score_predicted": scores(front["F"][idx], limits, s.decision_method, w, front["F"]),
+        "score_simulated": score_sim,
+        "score": float(score_sim[j]),
+    }
+    if s.decision_include_simulated and data is not None and len(data[0]):
+        Xd, Yd = np.asarray(data[0], float), np.asarray(data[1], float)
+        i = confirm(Yd, front["F"], limits, s.decision_method, w)
+        if i is not None:
+            sd = float(scores(Yd[i], limits, s.decision_method, w, front["F"])[0])
+            if not sd >= out["score"]:  # strictly better, or the shortlist failed (NaN)
+                out.update(index=None, data_index=int(i), x=Xd[i], score=sd)
+    return out

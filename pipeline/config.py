@@ -136,6 +136,20 @@ class SurrogateSpec(Strict):
 class DecisionSpec(Strict):
     method: Literal["asf", "pseudo_weights", "min_worst_ratio"] = "min_worst_ratio"
     weights: list[float] = Field(default_factory=lambda: [0.2] * 5, min_length=5, max_length=5)
+    confirm: int = Field(
+        1,
+        ge=1,
+        le=100,
+        description="simulate this many front designs with the best predicted preference score and choose the one "
+        "whose simulated metrics score best (designs the loop already re-simulated are not simulated again); "
+        "1: choose on the surrogate's prediction and simulate that design only (the paper)",
+    )
+    include_simulated: bool = Field(
+        False,
+        description="let every design this run has already simulated successfully (benchmark, LHS, infill) compete "
+        "in the decision on its simulated metrics; one of them is chosen when it scores better than every "
+        "shortlisted front design. Off: the design comes from the front (the paper)",
+    )
 
 
 class OptimiserSpec(Strict):

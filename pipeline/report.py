@@ -116,6 +116,53 @@ def _sobol(study, model, n: int = 512) -> tuple[np.ndarray, np.ndarray]:
     return st, s1
 
 
+SCORE_NAMES = {
+    "min_worst_ratio": "worst metric/limit ratio",
+    "asf": "ASF value",
+    "pseudo_weights": "pseudo-weight distance",
+}
+
+
+def _shortlist(doc, chosen: dict, short: list[dict], by_id: dict) -> None:
+    """The designs simulated before the decision (optimiser.decision.confirm), best predicted first."""
+    name = SCORE_NAMES.get(chosen["method"], "score")
+    sim_scores = [e["score_simulated"] for e in short]
+    ok = [j for j, v in enumerate(sim_scores) if v is not None]
+    rank_sim = {j: r + 1 for r, j in enumerate(sorted(ok, key=lambda j: sim_scores[j]))}
+    reused = sum(1 for e in short if by_id.get(e["simulation_id"], {}).get("origin") != "candidate")
+    pick = next((j for j, e in enumerate(short) if e["simulation_id"] == chosen["simulation_id"]), None)
+    doc.para(
+        f"Chosen on simulations (optimiser.decision.confirm: {len(short)}): the {len(short)} front designs with "
+        f"the best predicted {name} were simulated ({reused} of them already by the loop, at no cost) and the one "
+        f"with the best simulated {name} was "
+        + ("chosen" if pick is not None else "beaten by a design simulated before (above)")
+        + f". The surrogate's favourite ranked "
+        f"{rank_sim.get(0, '–')} of {len(ok)} on simulation"
+        + (f"; the chosen design ranked {pick + 1} on prediction." if pick is not None else ".")
+        + " Lower is preferred."
+    )
+    doc.table(
+        ["rank predicted", f"{name} predicted", f"{name} simulated", "rank simulated", "status", ""],
+        [
+            [
+                str(j + 1),
+                f"{e['score_predicted']:.4g}",
+                "–" if e["score_simulated"] is None else f"{e['score_simulated']:.4g}",
+                str(rank_sim.get(j, "–")),
+                e["status"],
+                "chosen" if j == pick else "",
+            ]
+            for j, e in enumerate(short)
+        ]
+        + (
+            [["simulated before", "–", f"{chosen['score_simulated']:.4g}", "1", chosen["status"], "chosen"]]
+            if pick is None and chosen.get("score_simulated") is not None
+            else []
+        ),
+        name="decision_shortlist",
+    )
+
+
 def build_report(study) -> Path:
     from surrogate.model import Surrogate
 
@@ -200,9 +247,19 @@ def build_report(study) -> Path:
                 "scenario may be beyond what this vehicle survives."
             )
     if chosen:
+        source = chosen.get("source", "front")
+        if source == "front":
+            where = f"from the front of cycle {chosen['cycle']} and re-simulated"
+        else:
+            where = (
+                f"among the designs this run had already simulated (optimiser.decision.include_simulated; "
+                f"this one: {source.removeprefix('simulated ').strip('()')}, simulation {chosen['simulation_id']}), "
+                f"where it scored better on simulation than every shortlisted design of the front of cycle "
+                f"{chosen['cycle']}"
+            )
         doc.para(
-            f"Chosen by '{chosen['method']}' from the front of cycle {chosen['cycle']} and re-simulated "
-            f"(status {chosen['status']}). Improvement = (benchmark − chosen)/benchmark; negative means worse."
+            f"Chosen by '{chosen['method']}' {where} (status {chosen['status']}). "
+            "Improvement = (benchmark − chosen)/benchmark; negative means worse."
         )
         if bvec is not None and cvec is not None:
             worse = [figures.UNITS[k] for j, k in enumerate(METRIC_KEYS) if cvec[j] > bvec[j]]
@@ -282,6 +339,9 @@ def build_report(study) -> Path:
             ],
             name="chosen_predicted_vs_simulated",
         )
+        short = chosen.get("shortlist") or []
+        if len(short) > 1:
+            _shortlist(doc, chosen, short, {r["id"]: r for r in sims})
 
     if cycles:
         doc.heading("Convergence")

@@ -147,8 +147,21 @@ def stage_sample(study: Study, executor, n: int | None = None, progress=None) ->
     }
 
 
-def training_data(study: Study) -> tuple[np.ndarray, np.ndarray]:
-    rows = [r for r in study.store.simulations("WHERE status = 'ok'") if r["origin"] != "single"]
+def metric_array(rows: list[dict]) -> np.ndarray:
+    """The five metrics (SI) of stored simulation rows as an (n, 5) array, NaN rows where not 'ok'."""
+    return np.array(
+        [[r["metrics"][k] for k in METRIC_KEYS] if r["status"] == "ok" else [np.nan] * 5 for r in rows]
+    ).reshape(-1, len(METRIC_KEYS))
+
+
+def successful_rows(study: Study) -> list[dict]:
+    """The store's successful simulations of this study's designs, in simulation order."""
+    return [r for r in study.store.simulations("WHERE status = 'ok'") if r["origin"] != "single"]
+
+
+def training_data(study: Study, rows: list[dict] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Designs X (n, d) and metrics Y (n, 5), SI, of the successful simulations (or of ``rows``)."""
+    rows = successful_rows(study) if rows is None else rows
     X = np.array([study.space.vector(r["design"], check_bounds=False) for r in rows]).reshape(-1, study.space.dim)
     Y = np.array([[r["metrics"][k] for k in METRIC_KEYS] for r in rows]).reshape(-1, len(METRIC_KEYS))
     return X, Y
@@ -274,6 +287,8 @@ def loop_settings(study: Study) -> LoopSettings:
         output_floor_margin=o.output_floor_margin,
         polish=o.polish,
         infill_beta=o.infill_beta,
+        decision_confirm=o.decision.confirm,
+        decision_include_simulated=o.decision.include_simulated,
     )
 
 
@@ -285,9 +300,7 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
         raise ValueError(f"only {len(X)} successful simulations in the store; run 'crosswind sample' first")
 
     def evaluator(Xk, *, origin, cycle):
-        ids = simulate_designs(study, Xk, origin, cycle, executor)
-        rows = study.store.by_ids(ids)
-        return np.array([[r["metrics"][k] for k in METRIC_KEYS] if r["status"] == "ok" else [np.nan] * 5 for r in rows])
+        return metric_array(study.store.by_ids(simulate_designs(study, Xk, origin, cycle, executor)))
 
     s = loop_settings(study)
     rec = StoreRecorder(study)
@@ -329,19 +342,43 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
                 study.store.subdir("fronts") / f"front_cycle{final:03d}_polished.npz", front, study
             )
         if front is not None and len(front["F"]):
-            i = decide(front, study.limits, s)
-            x = front["X"][i]
-            ids = simulate_designs(study, x[None, :], "chosen", final, executor)
-            row = study.store.by_ids(ids)[0]
+            origin = "chosen" if s.decision_confirm == 1 else "candidate"
+            rows = []
+
+            def simulate_shortlist(Xc):
+                rows.extend(study.store.by_ids(simulate_designs(study, Xc, origin, final, executor)))
+                return metric_array(rows)
+
+            done = successful_rows(study)
+            d = decide(front, study.limits, s, simulate_shortlist, training_data(study, done))
+            if d["data_index"] is None:
+                row, predicted = rows[d["pick"]], front["F"][d["index"]]
+            else:  # a design simulated before scored better than every shortlisted one
+                row, predicted = done[d["data_index"]], rec.load_surrogate(final).predict(d["x"][None, :])[0][0]
             chosen = {
                 "cycle": final,
-                "design": study.space.as_dict(x),
-                "predicted": dict(zip(METRIC_KEYS, front["F"][i].tolist(), strict=True)),
+                "design": study.space.as_dict(d["x"]),
+                "predicted": dict(zip(METRIC_KEYS, np.asarray(predicted).tolist(), strict=True)),
+                "source": "front" if d["data_index"] is None else f"simulated ({row['origin']})",
+                "score_simulated": d["score"] if np.isfinite(d["score"]) else None,
                 "simulated": row["metrics"],
                 "status": row["status"],
                 "simulation_id": row["id"],
                 "method": s.decision_method,
                 "front_path": front_path,
+                "confirm": s.decision_confirm,
+                "shortlist": [
+                    {
+                        "front_index": int(j),
+                        "simulation_id": r["id"],
+                        "status": r["status"],
+                        "score_predicted": float(sp_),
+                        "score_simulated": float(ss_) if np.isfinite(ss_) else None,
+                    }
+                    for j, r, sp_, ss_ in zip(
+                        d["shortlist"], rows, d["score_predicted"], d["score_simulated"], strict=True
+                    )
+                ],
             }
             study.store.set_meta("chosen", chosen)
     study.store.set_meta("loop", {**out, "wall_time_s": time.perf_counter() - t0})

@@ -36,6 +36,59 @@ def test_decision_and_hypervolume():
     assert hypervolume(np.array([[1.5, 0.5]]), np.ones(2)) == 0.0
 
 
+def test_decision_scores_choose_as_pymoo_does():
+    """choose() is the argmin of scores(); for asf and pseudo_weights that is pymoo's own choice."""
+    from pymoo.decomposition.asf import ASF
+    from pymoo.mcdm.pseudo_weights import PseudoWeights
+
+    rng = np.random.default_rng(4)
+    limits = np.array([0.8, 160e3, 0.9, 60e3, 0.8])
+    w = np.array([0.1, 0.3, 0.2, 0.25, 0.15])
+    for _ in range(20):
+        F = rng.uniform(0.2, 1.2, size=(40, 5)) * limits
+        R = F / limits
+        Z = (R - R.min(axis=0)) / (R.max(axis=0) - R.min(axis=0))
+        assert choose(F, limits, "asf", w) == int(ASF().do(Z, 1.0 / w).argmin())
+        assert choose(F, limits, "pseudo_weights", w) == int(PseudoWeights(w).do(R))
+        assert choose(F, limits, "min_worst_ratio") == int(np.argmin(R.max(axis=1)))
+
+
+def test_decision_confirmed_on_simulations_picks_the_best_simulated_design():
+    """The shortlist is the best predicted rows; the choice is the best simulated one, failed
+    simulations excluded; with confirm 1 it is the best predicted row (the paper)."""
+    from optimise.loop import decide
+
+    limits = np.ones(2)
+    F = np.array([[0.50, 0.50], [0.52, 0.40], [0.45, 0.55], [0.9, 0.1], [0.6, 0.6]])  # worst ratios .5 .52 .55 .9 .6
+    front = {"X": np.arange(10.0).reshape(5, 2), "F": F}
+    truth = {0: [0.70, 0.5], 1: [np.nan, np.nan], 2: [0.56, 0.3], 4: [0.58, 0.1]}  # row 1 fails
+    evaluate = lambda X: np.array([truth.get(int(x[0]) // 2, [1.0, 1.0]) for x in X])  # noqa: E731
+    base = dict(
+        population=10, generations=1, partitions=2, seed=0, infill_k=2, infill_strategy="random",
+        criterion_pct=35.0, max_cycles=1, max_simulations=10, constraints=False,
+        decision_method="min_worst_ratio", decision_weights=(0.5, 0.5),
+    )  # fmt: skip
+    one = decide(front, limits, LoopSettings(**base), evaluate)
+    assert one["index"] == 0 and list(one["shortlist"]) == [0]
+    four = decide(front, limits, LoopSettings(**base, decision_confirm=4), evaluate)
+    assert list(four["shortlist"]) == [0, 1, 2, 4]  # best predicted first
+    assert four["index"] == 2  # 0.56 simulated beats 0.58 and 0.70; the failed row 1 is excluded
+    assert np.isnan(four["score_simulated"][1]) and four["score_simulated"][four["pick"]] == pytest.approx(0.56)
+    every_fails = decide(
+        front, limits, LoopSettings(**base, decision_confirm=2), lambda X: np.full((len(X), 2), np.nan)
+    )
+    assert every_fails["index"] == 0  # nothing simulated: the best prediction is kept (its failure is reported)
+    data = (np.array([[50.0, 51.0], [52.0, 53.0], [4.0, 5.0]]), np.array([[0.57, 0.2], [0.55, 0.1], [0.56, 0.3]]))
+    ignored = decide(front, limits, LoopSettings(**base, decision_confirm=4), evaluate, data)
+    assert ignored["index"] == 2 and ignored["data_index"] is None  # include_simulated off: data not considered
+    both = LoopSettings(**base, decision_confirm=4, decision_include_simulated=True)
+    better = decide(front, limits, both, evaluate, data)
+    assert better["index"] is None and better["data_index"] == 1 and list(better["x"]) == [52.0, 53.0]
+    assert better["score"] == pytest.approx(0.55)
+    tie = decide(front, limits, both, evaluate, (data[0][[0, 2]], data[1][[0, 2]]))  # 0.56 = the shortlist's best
+    assert tie["index"] == 2 and tie["data_index"] is None  # a tie keeps the shortlisted front design
+
+
 class MemoryRecorder:
     def __init__(self, X, Y):
         self.X, self.Y, self.cycles, self.models, self.fronts = list(X), list(Y), {}, {}, {}

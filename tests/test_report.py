@@ -29,6 +29,9 @@ SMALL = [
     "surrogate.ensemble_size=3",
     "optimiser.infill_strategy=optimistic",
     "optimiser.polish=final",
+    # the decision on simulations of the three best predicted front designs and of every design simulated before
+    "optimiser.decision.confirm=3",
+    "optimiser.decision.include_simulated=true",
 ]
 
 
@@ -72,7 +75,15 @@ def test_every_section_figure_and_table_is_present(report):
     out = report.parent
     for name in ("pareto_front", "pareto_variables", "convergence", "parity", "histories", "sensitivity"):
         assert (out / f"{name}.png").stat().st_size > 10_000
-    for table in ("outcome", "chosen_design", "cycles", "surrogate_cv", "max_locations", "reproducibility"):
+    for table in (
+        "outcome",
+        "chosen_design",
+        "decision_shortlist",
+        "cycles",
+        "surrogate_cv",
+        "max_locations",
+        "reproducibility",
+    ):
         assert (out / f"{table}.csv").exists()
     md = (out / "report.md").read_text()
     assert "| metric | limit | benchmark |" in md and "![" in md
@@ -190,3 +201,37 @@ def test_final_polish_is_guarded_by_the_final_surrogates_training_data(report):
     n_pool = len(raw["pool_X"])
     resimulated = [i - n_pool for i in c["infill_ids"] if i >= n_pool]
     assert resimulated and moved[resimulated].any()
+
+
+def test_decision_is_confirmed_on_the_shortlists_simulations(report):
+    """With decision.confirm 3 the three best predicted front designs are simulated with the real
+    model; with include_simulated the chosen design has the smallest simulated worst metric/limit
+    ratio of the shortlist and every design simulated before, and comes from the front exactly when
+    a shortlisted design holds that minimum."""
+    import json
+
+    from pipeline.store import RunStore
+    from sim.metrics import METRIC_KEYS
+
+    st = RunStore(report.parent.parent, writer=False, create=False)
+    chosen = json.loads(st.get_meta("chosen"))
+    sims = st.simulations()
+    st.close()
+    exp = load(CONFIGS / "quick.yaml", SMALL).experiment
+    limits = [getattr(exp.limits, k) for k in METRIC_KEYS]
+
+    def ratio(r):
+        return max(r["metrics"][k] / lim for k, lim in zip(METRIC_KEYS, limits, strict=True))
+
+    ok = {r["id"]: ratio(r) for r in sims if r["status"] == "ok" and r["origin"] != "single"}
+    short = chosen["shortlist"]
+    assert len(short) == 3 and len({e["front_index"] for e in short}) == 3
+    pred = [e["score_predicted"] for e in short]
+    assert pred == sorted(pred)
+    for e in short:
+        assert e["score_simulated"] == (pytest.approx(ok[e["simulation_id"]]) if e["simulation_id"] in ok else None)
+    best_short = min(ok[e["simulation_id"]] for e in short if e["simulation_id"] in ok)
+    assert ok[chosen["simulation_id"]] == pytest.approx(min(ok.values()))
+    assert (chosen["source"] == "front") == (best_short == min(ok.values()))
+    assert chosen["simulated"] == next(r for r in sims if r["id"] == chosen["simulation_id"])["metrics"]
+    assert "Chosen on simulations (optimiser.decision.confirm: 3)" in report.read_text()
