@@ -12,7 +12,7 @@ Objectives are shifted by +1 (DTLZ2's front touches 0).
 
 Usage: python benchmarks/bench_loop_dtlz2.py [--seeds 3] [--population 210] [--generations 100]
        [--strategies random,spread,uncertainty,optimistic]
-       [--polish] [--trust FACTOR] [--floor MARGIN]
+       [--polish] [--trust FACTOR] [--floor MARGIN] [--surrogate auto|paper_mlp|ensemble|gp]
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -71,14 +72,28 @@ def run(
     trust: float | None = None,
     floor: float | None = None,
     polish: bool = False,
+    surrogate: str = "auto",
+    gp_hyper_max: int | None = None,
+    final_polish: bool = True,
 ) -> dict:
     prob = ShiftedProblem("dtlz2", 9, 5)
     pf = prob.pareto_front()
     space = DesignSpace(tuple(Variable(f"x{i}", "-", 0.0, 1.0, 0.5) for i in range(9)))
     X = latin_hypercube(space, 200, seed=seed)
     Y = prob(X)
-    kind = "ensemble" if strategy in ("uncertainty", "optimistic") else "paper_mlp"
-    s = Settings(kind=kind, hidden=[64, 48, 32], epochs=1500, seed=seed, output_scales={}, ensemble_size=5)
+    t0 = time.perf_counter()
+    kind = (
+        surrogate if surrogate != "auto" else "ensemble" if strategy in ("uncertainty", "optimistic") else "paper_mlp"
+    )
+    s = Settings(
+        kind=kind,
+        hidden=[64, 48, 32],
+        epochs=1500,
+        seed=seed,
+        output_scales={},
+        ensemble_size=5,
+        gp_hyper_max=gp_hyper_max,
+    )
     ls = LoopSettings(
         population=pop,
         generations=gens,
@@ -104,7 +119,7 @@ def run(
         for mark in (300, budget):  # the front of the surrogate trained on the first `mark` evaluations
             if mark not in out and n >= mark:
                 problem = surrogate_problem(model, prob.lower, prob.upper, np.full(5, 3.0), ls)
-                Xp = polished(model, front, problem, X)["X"]
+                Xp = polished(model, front, problem, X)["X"] if final_polish else front["X"]
                 out[mark] = (
                     *indicators(prob(front["X"]), pf),
                     archive_igd(Y, pf),
@@ -131,6 +146,10 @@ def run(
             met = n + len(Xs)
         X, Y = np.vstack([X, Xs]), np.vstack([Y, Ynew])
         c += 1
+    print(
+        f"  seed {seed}: IGD@300 {out[300][0]:.3f}  IGD@670 {out[budget][0]:.3f}  ({time.perf_counter() - t0:.0f} s)",
+        flush=True,
+    )
     return {
         "igd300": out[300][0],
         "hv300": out[300][1],
@@ -142,6 +161,7 @@ def run(
         "pol300": out[300][3],
         "pol670": out[budget][3],
         "gd670": out[budget][4],
+        "wall_s": time.perf_counter() - t0,
     }
 
 
@@ -157,15 +177,38 @@ def main() -> None:
     ap.add_argument(
         "--polish", action="store_true", help="refine every cycle's front along its directions (polish: every_cycle)"
     )
+    ap.add_argument(
+        "--surrogate",
+        default="auto",
+        choices=("auto", "paper_mlp", "ensemble", "gp"),
+        help="auto: the ensemble for uncertainty/optimistic infill, the paper MLP otherwise",
+    )
+    ap.add_argument("--gp-hyper-max", type=int, default=None, help="gp: hyperparameters on at most this many samples")
+    ap.add_argument(
+        "--no-final-polish",
+        action="store_true",
+        help="skip the polished-front IGD at the marks (reported = unpolished)",
+    )
     args = ap.parse_args()
     print(
         f"shifted DTLZ2, 9 var, 5 obj; 200 LHS + 20/cycle to 670; NSGA-III {args.population} x {args.generations}; "
         f"median of {args.seeds} seeds; trust region {args.trust}, output floor {args.floor}, "
-        f"polish {args.polish}"
+        f"polish {args.polish}, surrogate {args.surrogate} (gp hyperparameters on ≤ {args.gp_hyper_max} samples)"
     )
     for strat in args.strategies.split(","):
         res = [
-            run(strat, seed, args.population, args.generations, trust=args.trust, floor=args.floor, polish=args.polish)
+            run(
+                strat,
+                seed,
+                args.population,
+                args.generations,
+                trust=args.trust,
+                floor=args.floor,
+                polish=args.polish,
+                surrogate=args.surrogate,
+                gp_hyper_max=args.gp_hyper_max,
+                final_polish=not args.no_final_polish,
+            )
             for seed in range(args.first_seed, args.first_seed + args.seeds)
         ]
         keys = ("igd300", "hv300", "igd670", "hv670", "arch300", "arch670")
@@ -181,7 +224,8 @@ def main() -> None:
             f"{'':12s} per seed: IGD@300 {[round(r['igd300'], 3) for r in res]}  "
             f"IGD@670 {[round(r['igd670'], 3) for r in res]}  final front polished: "
             f"IGD@300 {[round(r['pol300'], 3) for r in res]}  IGD@670 {[round(r['pol670'], 3) for r in res]}  "
-            f"GD@670 (convergence only) {[round(r['gd670'], 3) for r in res]}",
+            f"GD@670 (convergence only) {[round(r['gd670'], 3) for r in res]}  "
+            f"wall time per seed [s] {[round(r['wall_s']) for r in res]}",
             flush=True,
         )
 

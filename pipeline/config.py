@@ -122,6 +122,12 @@ class SurrogateSpec(Strict):
     threads: int = Field(1, ge=1)
     standardise_outputs: bool = Field(False, description="z-score targets (False: paper's fixed scales)")
     log_qp: bool = Field(False, description="fit log(Q/P) instead of Q/P")
+    gp_hyper_max: int | None = Field(
+        None,
+        ge=10,
+        description="gp: fit the kernel's hyperparameters on at most this many samples (seeded subset), then "
+        "condition the GP on all of them; bounds the O(n^3)-per-step fit (None: all samples)",
+    )
 
     @model_validator(mode="after")
     def _layers(self):

@@ -46,6 +46,7 @@ class Settings:
     threads: int = 1
     standardise_outputs: bool = False  # False = the paper's fixed output scales only
     log_qp: bool = False  # fit log(Q/P) instead of Q/P (after the cap)
+    gp_hyper_max: int | None = None  # gp: kernel hyperparameters fitted on at most this many samples (None: all)
 
 
 def _train_member(x: np.ndarray, t: np.ndarray, s: Settings, seed: int, lower, upper) -> tuple[MLP, dict]:
@@ -132,10 +133,24 @@ class Surrogate:
         return self
 
     def _fit_gp(self, X, t):
+        import warnings
+
+        from sklearn.exceptions import ConvergenceWarning
+
+        with warnings.catch_warnings():
+            # a length scale at its upper bound means the metric does not depend on that variable: expected
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            return self._fit_gp_quiet(X, t)
+
+    def _fit_gp_quiet(self, X, t):
         from sklearn.gaussian_process import GaussianProcessRegressor
         from sklearn.gaussian_process.kernels import ConstantKernel, Matern, WhiteKernel
 
         u = (X - self.lower) / (self.upper - self.lower)
+        m = self.settings.gp_hyper_max
+        sub = np.arange(len(u))
+        if m is not None and len(u) > m:  # the likelihood's O(n^3) per step bounded; the GP then sees every sample
+            sub = np.sort(np.random.default_rng(self.settings.seed).choice(len(u), m, replace=False))
         gps = []
         for j in range(t.shape[1]):
             kernel = ConstantKernel(1.0) * Matern(length_scale=np.ones(X.shape[1]), nu=2.5) + WhiteKernel(
@@ -143,8 +158,10 @@ class Surrogate:
             )
             gp = GaussianProcessRegressor(
                 kernel=kernel, normalize_y=True, random_state=self.settings.seed, n_restarts_optimizer=2
-            )
-            gps.append(gp.fit(u, t[:, j]))
+            ).fit(u[sub], t[sub, j])
+            if len(sub) < len(u):
+                gp = GaussianProcessRegressor(kernel=gp.kernel_, normalize_y=True, optimizer=None).fit(u, t[:, j])
+            gps.append(gp)
         return gps
 
     # --- prediction

@@ -34,6 +34,8 @@ def test_override_changes_a_field(quick_path):
         (["design_space.k9={unit: N/m, min: 1, max: 2, benchmark: 1.5}"], ["unknown variables ['k9']"]),
         (["scenario.nothing.x=1"], ["quick.yaml: scenario.nothing", "unknown key"]),
         (["scenario.speed.x=1"], ["'scenario.speed' is a value, not a section"]),
+        (["optimiser.decision.confirm=0"], ["optimiser.decision.confirm", "0", "greater than or equal to 1"]),
+        (["surrogate.gp_hyper_max=5"], ["surrogate.gp_hyper_max", "5", "greater than or equal to 10"]),
     ],
 )
 def test_bad_input_names_file_path_value_and_allowed(quick_path, override, fragments):

@@ -109,3 +109,22 @@ def test_log_transformed_qp_predicts_positive_qp(kind):
     pred, _ = m.predict(Xt)
     assert np.all(pred[:, 0] > 0)
     assert np.mean(np.abs(pred[:, 0] - Yt[:, 0]) / Yt[:, 0]) < 0.1
+
+
+def test_gp_hyperparameters_from_a_subset_still_condition_on_every_sample():
+    """With gp_hyper_max the kernel is fitted on a seeded subset, but the GP is conditioned on all
+    samples: it interpolates the noise-free samples outside the subset too (a GP fitted on the
+    subset alone would not), and generalises about as well as one fitted on everything."""
+    X, Y = data(120)
+    Xt, Yt = data(200, seed=9)
+    full = fit("gp", n=120, output_scales={}, standardise_outputs=True)
+    sub = fit("gp", n=120, output_scales={}, standardise_outputs=True, gp_hyper_max=40)
+    outside = np.setdiff1d(np.arange(120), np.random.default_rng(3).choice(120, 40, replace=False))  # model seed 3
+    span = np.ptp(Y, axis=0)
+    err = np.abs(sub.predict(X)[0] - Y) / span
+    assert err[outside].max() < 1e-4  # noise-free samples are interpolated, inside the subset or not
+    e_full = np.abs(full.predict(Xt)[0] - Yt).mean(axis=0) / span
+    e_sub = np.abs(sub.predict(Xt)[0] - Yt).mean(axis=0) / span
+    assert np.all(e_sub < 0.05) and np.all(e_sub < 3 * e_full + 1e-3)
+    for a, b in zip(sub.gps_, full.gps_, strict=True):  # conditioned on all 120 samples
+        assert a.X_train_.shape == b.X_train_.shape == (120, 9)
