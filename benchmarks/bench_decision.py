@@ -31,7 +31,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from bench_polish_guards import LIMITS, MARKS, store_loop  # noqa: E402
+from bench_polish_guards import LIMITS, MARKS, stored_loops  # noqa: E402
 
 from optimise.loop import decide  # noqa: E402
 from optimise.testproblems import ShiftedProblem  # noqa: E402
@@ -63,19 +63,14 @@ def main() -> None:
     ap.add_argument("--first-seed", type=int, default=0)
     ap.add_argument("--store", default="/tmp/crosswind_polish_guards")
     args = ap.parse_args()
-    store = Path(args.store)
-    store.mkdir(parents=True, exist_ok=True)
     seeds = range(args.first_seed, args.first_seed + args.seeds)
     print(f"shifted DTLZ2, uncertainty infill, ensemble of 5, seeds {list(seeds)}; min worst ratio, optimum {BEST:.4f}")
     table: dict[int, dict[str, list]] = {mark: {} for mark in MARKS}
-    for seed in seeds:
-        if not all((store / f"e5_s{seed}_{mark}.pkl").exists() for mark in MARKS):
-            store_loop(seed, 5, store)
-        for mark in MARKS:
-            res = decisions(store / f"e5_s{seed}_{mark}.pkl")
-            for k, v in res.items():
-                table[mark].setdefault(k, []).append(v)
-            print(f"seed {seed} @{mark}: " + "  ".join(f"{k} {r:.4f} (+{n})" for k, (r, n) in res.items()), flush=True)
+    for seed, mark, path in stored_loops(Path(args.store), seeds, 5):
+        res = decisions(path)
+        for k, v in res.items():
+            table[mark].setdefault(k, []).append(v)
+        print(f"seed {seed} @{mark}: " + "  ".join(f"{k} {r:.4f} (+{n})" for k, (r, n) in res.items()), flush=True)
     for mark in MARKS:
         ref = [r for r, _ in table[mark]["confirm 1"]]
         for k, vals in table[mark].items():

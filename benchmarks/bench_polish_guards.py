@@ -78,6 +78,16 @@ def store_loop(seed: int, ensemble: int, store: Path) -> None:
         c += 1
 
 
+def stored_loops(store: Path, seeds, ensemble: int):
+    """(seed, mark, path) of every stored loop, running and storing the seeds not stored yet."""
+    store.mkdir(parents=True, exist_ok=True)
+    for seed in seeds:
+        if not all((store / f"e{ensemble}_s{seed}_{mark}.pkl").exists() for mark in MARKS):
+            store_loop(seed, ensemble, store)
+        for mark in MARKS:
+            yield seed, mark, store / f"e{ensemble}_s{seed}_{mark}.pkl"
+
+
 def rules(path: Path) -> dict[str, float]:
     """IGD of the stored front under each acceptance rule."""
     from pymoo.indicators.igd import IGD
@@ -117,19 +127,14 @@ def main() -> None:
     ap.add_argument("--ensemble-size", type=int, default=5)
     ap.add_argument("--store", default="/tmp/crosswind_polish_guards")
     args = ap.parse_args()
-    store = Path(args.store)
-    store.mkdir(parents=True, exist_ok=True)
     seeds = range(args.first_seed, args.first_seed + args.seeds)
     print(f"shifted DTLZ2, uncertainty infill, ensemble of {args.ensemble_size}, seeds {list(seeds)}; IGD per rule")
     table = {mark: {r: [] for r in RULES} for mark in MARKS}
-    for seed in seeds:
-        if not all((store / f"e{args.ensemble_size}_s{seed}_{mark}.pkl").exists() for mark in MARKS):
-            store_loop(seed, args.ensemble_size, store)
-        for mark in MARKS:
-            res = rules(store / f"e{args.ensemble_size}_s{seed}_{mark}.pkl")
-            for r in RULES:
-                table[mark][r].append(res[r])
-            print(f"seed {seed} @{mark}: " + "  ".join(f"{r} {res[r]:.3f}" for r in RULES), flush=True)
+    for seed, mark, path in stored_loops(Path(args.store), seeds, args.ensemble_size):
+        res = rules(path)
+        for r in RULES:
+            table[mark][r].append(res[r])
+        print(f"seed {seed} @{mark}: " + "  ".join(f"{r} {res[r]:.3f}" for r in RULES), flush=True)
     for mark in MARKS:
         for r in RULES:
             vals = table[mark][r]
