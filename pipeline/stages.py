@@ -163,8 +163,7 @@ def training_data(study: Study, rows: list[dict] | None = None) -> tuple[np.ndar
     """Designs X (n, d) and metrics Y (n, 5), SI, of the successful simulations (or of ``rows``)."""
     rows = successful_rows(study) if rows is None else rows
     X = np.array([study.space.vector(r["design"], check_bounds=False) for r in rows]).reshape(-1, study.space.dim)
-    Y = np.array([[r["metrics"][k] for k in METRIC_KEYS] for r in rows]).reshape(-1, len(METRIC_KEYS))
-    return X, Y
+    return X, metric_array(rows)
 
 
 def surrogate_settings(study: Study) -> Settings:
