@@ -139,7 +139,7 @@ def _shortlist(doc, chosen: dict, short: list[dict], by_id: dict) -> None:
         + f". The surrogate's favourite ranked "
         f"{rank_sim.get(0, '–')} of {len(ok)} on simulation"
         + (f"; the chosen design ranked {pick + 1} on prediction." if pick is not None else ".")
-        + " Lower is preferred."
+        + " Lower is preferred; the ranks on simulation are among the shortlist."
     )
     doc.table(
         ["rank predicted", f"{name} predicted", f"{name} simulated", "rank simulated", "status", ""],
@@ -155,7 +155,7 @@ def _shortlist(doc, chosen: dict, short: list[dict], by_id: dict) -> None:
             for j, e in enumerate(short)
         ]
         + (
-            [["simulated before", "–", f"{chosen['score_simulated']:.4g}", "1", chosen["status"], "chosen"]]
+            [["simulated before", "–", f"{chosen['score_simulated']:.4g}", "best", chosen["status"], "chosen"]]
             if pick is None and chosen.get("score_simulated") is not None
             else []
         ),
@@ -339,6 +339,12 @@ def build_report(study) -> Path:
             ],
             name="chosen_predicted_vs_simulated",
         )
+        if chosen.get("source", "front") != "front":
+            doc.para(
+                "The chosen design was simulated before the final surrogate was trained and is one of its "
+                "training samples: the small prediction error above says nothing about the surrogate's accuracy "
+                "(see Surrogate quality)."
+            )
         short = chosen.get("shortlist") or []
         if len(short) > 1:
             _shortlist(doc, chosen, short, {r["id"]: r for r in sims})
