@@ -116,6 +116,7 @@ def _sobol(study, model, n: int = 512) -> tuple[np.ndarray, np.ndarray]:
     return st, s1
 
 
+OPTIMISTIC_FRONT = 0.05  # warn when the shortlist simulates this much worse than predicted (median, relative)
 SCORE_NAMES = {
     "min_worst_ratio": "worst metric/limit ratio",
     "asf": "ASF value",
@@ -161,6 +162,18 @@ def _shortlist(doc, chosen: dict, short: list[dict], by_id: dict) -> None:
         ),
         name="decision_shortlist",
     )
+    gaps = [
+        (e["score_simulated"] - e["score_predicted"]) / abs(e["score_predicted"])
+        for e in short
+        if e["score_simulated"] is not None and e["score_predicted"]
+    ]
+    if gaps and float(np.median(gaps)) > OPTIMISTIC_FRONT:
+        doc.warning(
+            f"WARNING: the surrogate's front is optimistic: the shortlisted designs' simulated {name} is a "
+            f"median {100 * float(np.median(gaps)):.0f} % worse than predicted (warning above "
+            f"{100 * OPTIMISTIC_FRONT:.0f} %). Do not trust the predicted front or the sensitivities on the "
+            "surrogate in this report; rely on simulated designs only."
+        )
 
 
 def build_report(study) -> Path:

@@ -71,7 +71,7 @@ def test_every_section_figure_and_table_is_present(report):
     bench = next(r for r in st.simulations() if r["origin"] == "benchmark")
     st.close()
     worse = any(chosen["simulated"][k] > bench["metrics"][k] for k in bench["metrics"] if k in chosen["predicted"])
-    assert ('class="warn"' in html) == worse  # the warning appears exactly when the choice is worse somewhere
+    assert ("the chosen design is worse than the benchmark" in html) == worse  # exactly when it is worse somewhere
     out = report.parent
     for name in ("pareto_front", "pareto_variables", "convergence", "parity", "histories", "sensitivity"):
         assert (out / f"{name}.png").stat().st_size > 10_000
@@ -235,3 +235,21 @@ def test_decision_is_confirmed_on_the_shortlists_simulations(report):
     assert (chosen["source"] == "front") == (best_short == min(ok.values()))
     assert chosen["simulated"] == next(r for r in sims if r["id"] == chosen["simulation_id"])["metrics"]
     assert "Chosen on simulations (optimiser.decision.confirm: 3)" in report.read_text()
+
+
+def test_an_optimistic_front_is_warned_about(tmp_path):
+    """The shortlist table warns when its designs simulate clearly worse than predicted, and only then."""
+    from pipeline.report import _Doc, _shortlist
+
+    def html(pred, sim):
+        doc = _Doc(tmp_path)
+        short = [
+            {"front_index": i, "simulation_id": i, "status": "ok", "score_predicted": p, "score_simulated": q}
+            for i, (p, q) in enumerate(zip(pred, sim, strict=True))
+        ]
+        chosen = {"method": "min_worst_ratio", "simulation_id": 0, "score_simulated": sim[0], "status": "ok"}
+        _shortlist(doc, chosen, short, {})
+        return "".join(doc.html)
+
+    assert "optimistic" in html([0.598, 0.598, 0.598], [0.735, 0.731, 0.772])  # the real GP loop's case
+    assert "optimistic" not in html([0.6095, 0.6096, 0.6107], [0.6104, 0.6109, 0.6099])  # the ensemble's
