@@ -118,8 +118,10 @@ def run(
         n = len(X)
         for mark in (300, budget):  # the front of the surrogate trained on the first `mark` evaluations
             if mark not in out and n >= mark:
-                problem = surrogate_problem(model, prob.lower, prob.upper, np.full(5, 3.0), ls)
-                Xp = polished(model, front, problem, X)["X"] if final_polish else front["X"]
+                Xp = front["X"]
+                if final_polish:
+                    problem = surrogate_problem(model, prob.lower, prob.upper, np.full(5, 3.0), ls)
+                    Xp = polished(model, front, problem, X)["X"]
                 out[mark] = (
                     *indicators(prob(front["X"]), pf),
                     archive_igd(Y, pf),

@@ -49,19 +49,11 @@ def shortlist(F: np.ndarray, limits: np.ndarray, method: str, weights: np.ndarra
     return np.argsort(scores(F, limits, method, weights), kind="stable")[: max(1, n)]
 
 
-def confirm(
-    F_sim: np.ndarray, F_front: np.ndarray, limits: np.ndarray, method: str, weights: np.ndarray | None = None
-) -> int | None:
-    """Index of the preferred row of the simulated metrics ``F_sim`` (c, m) of shortlisted designs,
-    scored on the scale of the predicted front ``F_front``; rows with a non-finite metric (failed
-    simulations) are excluded. None when every simulation failed."""
-    F_sim = np.atleast_2d(np.asarray(F_sim, float))
-    ok = np.isfinite(F_sim).all(axis=1)
-    if not ok.any():
-        return None
-    s = np.full(len(F_sim), np.inf)
-    s[ok] = scores(F_sim[ok], limits, method, weights, reference=F_front)
-    return int(np.argmin(s))
+def best_finite(s: np.ndarray) -> int | None:
+    """Index of the smallest finite score (a failed simulation's NaN metrics score NaN), None if none is."""
+    s = np.asarray(s, dtype=float)
+    ok = np.isfinite(s)
+    return int(np.argmin(np.where(ok, s, np.inf))) if ok.any() else None
 
 
 def hypervolume(F: np.ndarray, limits: np.ndarray) -> float:

@@ -17,7 +17,7 @@ from typing import Protocol
 import numpy as np
 
 from .criterion import accuracy_criterion
-from .decision import confirm, hypervolume, scores, shortlist
+from .decision import best_finite, hypervolume, scores, shortlist
 from .infill import candidates, select
 from .nsga import run_nsga3
 from .polish import polish_front
@@ -266,9 +266,9 @@ def decide(front: dict, limits: np.ndarray, s: LoopSettings, evaluate, data=None
     w = np.asarray(s.decision_weights)
     idx = shortlist(front["F"], limits, s.decision_method, w, s.decision_confirm)
     Y = np.asarray(evaluate(front["X"][idx]), float).reshape(len(idx), -1)
-    j = confirm(Y, front["F"], limits, s.decision_method, w)
-    j = 0 if j is None else j
     score_sim = scores(Y, limits, s.decision_method, w, front["F"])
+    j = best_finite(score_sim)
+    j = 0 if j is None else j
     out = {
         "index": int(idx[j]),
         "data_index": None,
@@ -281,10 +281,8 @@ def decide(front: dict, limits: np.ndarray, s: LoopSettings, evaluate, data=None
         "score": float(score_sim[j]),
     }
     if s.decision_include_simulated and data is not None and len(data[0]):
-        Xd, Yd = np.asarray(data[0], float), np.asarray(data[1], float)
-        i = confirm(Yd, front["F"], limits, s.decision_method, w)
-        if i is not None:
-            sd = float(scores(Yd[i], limits, s.decision_method, w, front["F"])[0])
-            if not sd >= out["score"]:  # strictly better, or the shortlist failed (NaN)
-                out.update(index=None, data_index=int(i), x=Xd[i], score=sd)
+        score_data = scores(np.asarray(data[1], float), limits, s.decision_method, w, front["F"])
+        i = best_finite(score_data)
+        if i is not None and not score_data[i] >= out["score"]:  # strictly better, or the shortlist failed (NaN)
+            out.update(index=None, data_index=i, x=np.asarray(data[0], float)[i], score=float(score_data[i]))
     return out

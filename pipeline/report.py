@@ -260,13 +260,13 @@ def build_report(study) -> Path:
                 "scenario may be beyond what this vehicle survives."
             )
     if chosen:
-        source = chosen.get("source", "front")
-        if source == "front":
+        if chosen.get("source", "front") == "front":
             where = f"from the front of cycle {chosen['cycle']} and re-simulated"
         else:
+            origin = next((r["origin"] for r in sims if r["id"] == chosen["simulation_id"]), "?")
             where = (
                 f"among the designs this run had already simulated (optimiser.decision.include_simulated; "
-                f"this one: {source.removeprefix('simulated ').strip('()')}, simulation {chosen['simulation_id']}), "
+                f"this one: {origin}, simulation {chosen['simulation_id']}), "
                 f"where it scored better on simulation than every shortlisted design of the front of cycle "
                 f"{chosen['cycle']}"
             )

@@ -328,10 +328,11 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
         front = rec.load_front(final)
         final_rec = rec.get_cycle(final) or {}
         front_path = final_rec.get("front_path")
+        done = successful_rows(study)  # every simulation the loop has made, in order
         if front is not None and len(front["F"]) and s.polish == "final":
             # the guards (distance to data, trust region, output floor) see what the final surrogate
             # was trained on, as NSGA-III did in that cycle, not the cycle's own re-simulations
-            X, Y = training_data(study)
+            X, Y = training_data(study, done)
             n_train = final_rec.get("n_train") or len(X)
             X, Y = X[:n_train], Y[:n_train]
             model = rec.load_surrogate(final)
@@ -348,7 +349,6 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
                 rows.extend(study.store.by_ids(simulate_designs(study, Xc, origin, final, executor)))
                 return metric_array(rows)
 
-            done = successful_rows(study)
             d = decide(front, study.limits, s, simulate_shortlist, training_data(study, done))
             if d["data_index"] is None:
                 row, predicted = rows[d["pick"]], front["F"][d["index"]]

@@ -136,13 +136,6 @@ class Surrogate:
         import warnings
 
         from sklearn.exceptions import ConvergenceWarning
-
-        with warnings.catch_warnings():
-            # a length scale at its upper bound means the metric does not depend on that variable: expected
-            warnings.simplefilter("ignore", ConvergenceWarning)
-            return self._fit_gp_quiet(X, t)
-
-    def _fit_gp_quiet(self, X, t):
         from sklearn.gaussian_process import GaussianProcessRegressor
         from sklearn.gaussian_process.kernels import ConstantKernel, Matern, WhiteKernel
 
@@ -152,16 +145,19 @@ class Surrogate:
         if m is not None and len(u) > m:  # the likelihood's O(n^3) per step bounded; the GP then sees every sample
             sub = np.sort(np.random.default_rng(self.settings.seed).choice(len(u), m, replace=False))
         gps = []
-        for j in range(t.shape[1]):
-            kernel = ConstantKernel(1.0) * Matern(length_scale=np.ones(X.shape[1]), nu=2.5) + WhiteKernel(
-                1e-4, noise_level_bounds=(1e-10, 1e-1)
-            )
-            gp = GaussianProcessRegressor(
-                kernel=kernel, normalize_y=True, random_state=self.settings.seed, n_restarts_optimizer=2
-            ).fit(u[sub], t[sub, j])
-            if len(sub) < len(u):
-                gp = GaussianProcessRegressor(kernel=gp.kernel_, normalize_y=True, optimizer=None).fit(u, t[:, j])
-            gps.append(gp)
+        with warnings.catch_warnings():
+            # a length scale at its upper bound means the metric does not depend on that variable: expected
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            for j in range(t.shape[1]):
+                kernel = ConstantKernel(1.0) * Matern(length_scale=np.ones(X.shape[1]), nu=2.5) + WhiteKernel(
+                    1e-4, noise_level_bounds=(1e-10, 1e-1)
+                )
+                gp = GaussianProcessRegressor(
+                    kernel=kernel, normalize_y=True, random_state=self.settings.seed, n_restarts_optimizer=2
+                ).fit(u[sub], t[sub, j])
+                if len(sub) < len(u):
+                    gp = GaussianProcessRegressor(kernel=gp.kernel_, normalize_y=True, optimizer=None).fit(u, t[:, j])
+                gps.append(gp)
         return gps
 
     # --- prediction
