@@ -16,6 +16,8 @@ from typing import Protocol
 
 import numpy as np
 
+from surrogate.model import SurrogateFitError
+
 from .criterion import accuracy_criterion
 from .decision import best_finite, hypervolume, scores, shortlist
 from .infill import candidates, select
@@ -175,8 +177,13 @@ def run_loop(
         model = recorder.load_surrogate(c)
         if model is None:
             log(f"cycle {c}: training the surrogate on {len(X)} simulations")
-            model = make_surrogate().fit(X, Y)
-            quality = assess(X, Y) if assess else None
+            try:
+                model = make_surrogate().fit(X, Y)
+                quality = assess(X, Y) if assess else None
+            except SurrogateFitError as exc:  # a study never crashes on a fit: it stops with the reason
+                reason = f"cycle {c}: the surrogate could not be fitted to {len(X)} simulations: {exc}"
+                log(reason)
+                break
             recorder.save_cycle(
                 c, n_train=len(X), surrogate_path=recorder.save_surrogate(c, model), quality=quality, stage="trained"
             )

@@ -24,14 +24,10 @@ from sim.params import Scenario
 
 from .runner import run_batch
 
-# criteria a complete unloading of one bogie side always fails (the wheels there carry nothing)
-FAILS_WHEN_UNLOADED = {
-    "derailment_coefficient",
-    "wheel_load_reduction",
-    "overturning_coefficient",
-    "en14067_unloading",
-    "nadal_margin",
-}
+# criteria that a complete unloading of one bogie side fails by definition: with both wheels
+# of the side carrying nothing, D = 1 and ΔQ/Q0 = 1 exactly (Q/P does not: a lifted wheel has
+# no lateral force either, and the Nadal margin grows)
+FAILS_WHEN_UNLOADED = {"overturning_coefficient", "en14067_unloading"}
 
 
 class SearchError(ValueError):
@@ -54,8 +50,11 @@ class Criterion:
         value = (result.get("metrics") or {}).get(self.metric)
         if result.get("status") != "ok" or value is None or not np.isfinite(value):
             return False, value
-        ok = value >= self.limit if self.metric in LOWER_IS_WORSE else value <= self.limit
-        return bool(ok), float(value)
+        return not self.broken_by(float(value)), float(value)
+
+    def broken_by(self, value: float) -> bool:
+        """Whether a metric value breaks the criterion."""
+        return value < self.limit if self.metric in LOWER_IS_WORSE else value > self.limit
 
     def __str__(self) -> str:
         return f"{self.metric} {'>=' if self.metric in LOWER_IS_WORSE else '<='} {self.limit:g}"
@@ -141,10 +140,16 @@ def bracket_search(
 
 
 def stopping_early(sc: Scenario, criterion: Criterion) -> Scenario:
-    """For criteria that a complete unloading fails, end each run when it happens."""
+    """For criteria that a complete unloading fails, end each run once the unloading has lasted
+    the metrics' post-processing window (sim.metrics.full_unloading_window)."""
     if criterion.metric not in FAILS_WHEN_UNLOADED or criterion.limit >= 1.0:
         return sc
     return sc.model_copy(update={"solver": sc.solver.model_copy(update={"stop_at_full_unloading": True})})
+
+
+def without_early_stop(sc: Scenario) -> Scenario:
+    """The scenario run to its end even through a complete unloading."""
+    return sc.model_copy(update={"solver": sc.solver.model_copy(update={"stop_at_full_unloading": False})})
 
 
 def with_speed(sc: Scenario, speed: float) -> Scenario:
@@ -189,20 +194,40 @@ def check_wind_model(sc: Scenario) -> None:
         )
 
 
-def _evaluator(make: Callable[[int, float], Scenario], design_si: dict, executor, retries: int):
+def _evaluator(make: Callable[[int, float], Scenario], design_si: dict, executor, retries: int, criterion: Criterion):
+    """Simulate every asked point in one batch. A run the model ended as ``unloaded`` counts as
+    failing only if its metric, read over the part simulated, already breaks the criterion;
+    otherwise (the early stop and the metric disagree) that point is simulated again in full."""
+
     def evaluate(asks: list[tuple[int, float]]) -> dict[int, list[tuple[float, dict]]]:
         scen = {k: make(i, x) for k, (i, x) in enumerate(asks)}
-        out: dict[int, list[tuple[float, dict]]] = {}
+        done: dict[int, dict] = {}
 
         def on_result(k, result):
-            i, x = asks[k]
-            out.setdefault(i, []).append((x, result))
+            done[k] = result
 
         # one batch, every task with its own scenario
         run_batch([(k, design_si) for k in scen], scen, executor, retries=retries, on_result=on_result)
+        redo = {k: without_early_stop(scen[k]) for k, r in done.items() if _stop_undecided(r, criterion)}
+        if redo:
+            run_batch([(k, design_si) for k in redo], redo, executor, retries=retries, on_result=on_result)
+        out: dict[int, list[tuple[float, dict]]] = {}
+        for k in sorted(done):
+            i, x = asks[k]
+            out.setdefault(i, []).append((x, done[k]))
         return out
 
     return evaluate
+
+
+def _stop_undecided(result: dict, criterion: Criterion) -> bool:
+    """An ``unloaded`` early stop whose metric does not (yet) break the criterion."""
+    if result.get("status") != "unloaded":
+        return False
+    value = (result.get("metrics") or {}).get(criterion.metric)
+    if value is None or not np.isfinite(value):
+        return True
+    return not criterion.broken_by(float(value))
 
 
 def safe_speed(
@@ -225,7 +250,7 @@ def safe_speed(
     if not 0 < lo < hi:
         raise SearchError(f"speed range must satisfy 0 < min < max, got {lo * 3.6:g}…{hi * 3.6:g} km/h")
     base = with_wind(with_radius(stopping_early(sc, criterion), radius), wind_speed)
-    evaluate = _evaluator(lambda i, v: with_speed(base, v), design_si or {}, executor, retries)
+    evaluate = _evaluator(lambda i, v: with_speed(base, v), design_si or {}, executor, retries, criterion)
     (b,) = bracket_search([Bracket(lo, hi)], evaluate, criterion, tolerance=tolerance, points=points)
     return {
         "safe_speed_kmh": None if b.safe is None else b.safe * 3.6,
@@ -262,7 +287,7 @@ def characteristic_wind_curve(
         raise SearchError("give at least one train speed")
     base = with_radius(stopping_early(sc, criterion), radius)
     scen = [with_speed(base, v) for v in train_speeds]
-    evaluate = _evaluator(lambda i, w: with_wind(scen[i], w), design_si or {}, executor, retries)
+    evaluate = _evaluator(lambda i, w: with_wind(scen[i], w), design_si or {}, executor, retries, criterion)
     brackets = bracket_search(
         [Bracket(lo, hi) for _ in train_speeds], evaluate, criterion, tolerance=tolerance, points=points
     )

@@ -18,7 +18,8 @@ Metrics (brief method.md; GB/T 5599, EN 14067-6), each the maximum over the eval
 Post-processing (``Postprocess.method``): ``raw`` samples the solver-rate signal at the
 output rate; ``lowpass`` applies a zero-phase 4th-order Butterworth at ``lowpass_hz`` first;
 ``sliding_mean`` averages over ``window_length_m`` of track; ``percentile`` takes the given
-percentile instead of the maximum.
+percentile instead of the maximum; ``section_percentile`` (EN 14363 style) applies the sliding
+mean, takes the percentile in every ``section_length_m`` of track and reports the largest section.
 """
 
 from __future__ import annotations
@@ -85,13 +86,36 @@ def _process(x: np.ndarray, t: np.ndarray, pp, fs_out: float, speed: float) -> t
     if pp.method == "lowpass" and t.size > 30:
         sos = butter(4, pp.lowpass_hz, fs=1.0 / dt, output="sos")
         x = sosfiltfilt(sos, x, axis=-1)
-    elif pp.method == "sliding_mean":
+    elif pp.method in ("sliding_mean", "section_percentile"):
+        # centred mean over the window; near the ends over the samples that exist (zero padding
+        # would halve P at the start and end and fake an unloading there)
         n = max(1, int(round(pp.window_length_m / speed / dt)))
-        kernel = np.ones(n) / n
-        x = np.apply_along_axis(lambda r: np.convolve(r, kernel, mode="same"), -1, x)
+        kernel = np.ones(n)
+        count = np.convolve(np.ones(x.shape[-1]), kernel, mode="same")
+        x = np.apply_along_axis(lambda r: np.convolve(r, kernel, mode="same"), -1, x) / count
     t_out = np.arange(0.0, t[-1] + 1e-12, 1.0 / fs_out)
     idx = np.clip(np.searchsorted(t, t_out), 0, t.size - 1)
     return x[..., idx], t[idx]
+
+
+def full_unloading_window(pp, output_rate: float, speed: float, duration: float) -> float:
+    """How long [s] both wheels of a bogie side must carry nothing before the post-processed
+    unloading ΔQ/Q0 and overturning coefficient D surely read it as complete (at least 0.9):
+    two output periods for raw maxima; plus the window (``sliding_mean``: window length /
+    speed; ``lowpass``: 1.5 cut-off periods, after the filter's overshoot; ``percentile``:
+    the share of the run, or of a section, above the percentile). ``duration``: the run [s]."""
+    dt_out = 2.0 / output_rate
+    if pp.method == "sliding_mean":
+        return pp.window_length_m / speed + dt_out
+    if pp.method == "lowpass":
+        return 1.5 / pp.lowpass_hz + dt_out
+    if pp.method == "percentile":
+        return (1.0 - pp.percentile / 100.0) * max(duration - pp.skip_time_s, 0.0) + dt_out
+    if pp.method == "section_percentile":
+        section = min(pp.section_length_m / speed, duration)
+        # the unloading may straddle two sections, and a section may be 1.5 long (a short last piece joined)
+        return pp.window_length_m / speed + 3.0 * (1.0 - pp.percentile / 100.0) * section + dt_out
+    return dt_out
 
 
 def _peak(x: np.ndarray, t: np.ndarray, pp, names: list[str], speed: float) -> dict:
@@ -105,6 +129,18 @@ def _peak(x: np.ndarray, t: np.ndarray, pp, names: list[str], speed: float) -> d
         item = int(np.argmax(per_item))
         j = int(np.argmin(np.abs(xs[item] - per_item[item])))
         value = float(per_item[item])
+    elif pp.method == "section_percentile":
+        section = np.floor((ts - ts[0]) * speed / pp.section_length_m).astype(int)
+        if section.max() > 0 and np.sum(section == section.max()) < 0.5 * np.sum(section == 0):
+            section[section == section.max()] -= 1  # a short last piece joins the section before it
+        best = (-np.inf, 0, 0)
+        for k in np.unique(section):
+            cols = np.nonzero(section == k)[0]
+            per_item = np.percentile(xs[:, cols], pp.percentile, axis=1)
+            item = int(np.argmax(per_item))
+            if per_item[item] > best[0]:
+                best = (float(per_item[item]), item, int(cols[np.argmin(np.abs(xs[item, cols] - per_item[item]))]))
+        value, item, j = best
     else:
         item, j = np.unravel_index(int(np.argmax(xs)), xs.shape)
         value = float(xs[item, j])
@@ -149,7 +185,7 @@ def compute_metrics(
     ratio_raw = np.abs(Q) / np.maximum(P, 1e3)
     qp, _ = (
         _process(ratio_raw, t, pp, output_rate, speed)
-        if pp.method == "sliding_mean"
+        if pp.method in ("sliding_mean", "section_percentile")
         else (np.abs(Qf) / np.maximum(Pf, 1e3), None)
     )
     PL, PR = Pf[0::2], Pf[1::2]

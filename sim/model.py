@@ -51,6 +51,7 @@ from .contact.geometry import ContactTable, tabulate
 from .contact.hertz import hertz_contact, kalker_coefficients
 from .contact.law import ContactConstants, MathOps, NumpyOps, wheel_force
 from .contact.profiles import load_profile
+from .metrics import full_unloading_window
 from .params import Scenario
 from .track import Irregularity, Layout, layout_geometry, realise
 from .units import GRAVITY
@@ -603,40 +604,57 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
 
     lift_lim = sc.solver.max_wheel_lift or table.flange_height
     stop_unloaded = sc.solver.stop_at_full_unloading
+    # complete unloading must last as long as the metrics' post-processing window before it ends
+    # the run, so the early stop decides only what the post-processed metric would (issue 17)
+    hold = full_unloading_window(sc.postprocess, sc.solver.output_rate, speed, sc.solver.end_time)
+    skip = sc.postprocess.skip_time_s  # the metrics ignore what happens before
+    unloaded_since = np.full((2, 2), np.nan)  # (side L/R, bogie front/rear): start of the unloading [s]
     half = table.half_contact_span
+    start_of_step = exu.ConfigurationType.StartOfStep
 
     def prestep(mbs, t):
+        # the state read here is the last converged one, at the start of the step that ends at t:
+        # the checks compare it with the rails at that time, the contact gets the rails at t
+        t_state = mbs.systemData.GetTime(start_of_step) if t > 0.0 else 0.0
         qs = np.array([mbs.GetNodeOutput(n, coords) for n in node_ids])
         y = qs[:, 1]
         if not np.all(np.isfinite(qs)):
-            built.status["stop"] = ("diverged", f"non-finite wheelset state at t = {t:.3f} s")
+            built.status["stop"] = ("diverged", f"non-finite wheelset state at t = {t_state:.3f} s")
             return False
+        vals_state, _ = irr.at(route_x0 + speed * t_state)
         vals, slopes = irr.at(route_x0 + speed * t)
         rail_now[:] = vals
         rail_rate[:] = slopes * speed
         heading = 0.0  # of the track at the car body since the approach [rad]
         if curve is not None:
             curv_now[:], heading = curve.update(layout, t)
-        s = np.stack([y - vals[0], -(y - vals[1])])  # (2, 4) shift towards own flange
+        s = np.stack([y - vals_state[0], -(y - vals_state[1])])  # (2, 4) shift towards own flange
         if np.any(s > s_lim):
             iw = int(np.argmax(s.max(axis=0)))
             built.status["stop"] = (
                 "flange_climb",
                 f"wheelset {iw + 1} shifted {s.max() * 1e3:.1f} mm "
-                f"towards its flange at t = {t:.3f} s (limit {s_lim * 1e3:.1f} mm)",
+                f"towards its flange at t = {t_state:.3f} s (limit {s_lim * 1e3:.1f} mm)",
             )
             return False
-        # vertical gap of every wheel above its rail (rigid-contact height at the current shift)
+        # vertical gap of every wheel above its rail (rigid-contact height at the current shift);
+        # gap > 0 is exactly the contact law's zero normal force
         for si, sigma in enumerate((1.0, -1.0)):
             z_w = qs[:, 2] - drop + sigma * half * qs[:, 3]
-            gap = z_w - vals[2 + si] - np.interp(s[si], table.shift, table.rise)
-            if stop_unloaded and t > 0.0:
+            gap = z_w - vals_state[2 + si] - np.interp(s[si], table.shift, table.rise)
+            if stop_unloaded and t_state >= skip:
                 for j, name in enumerate(("front", "rear")):
-                    if gap[2 * j] > 0.0 and gap[2 * j + 1] > 0.0:
+                    if not (gap[2 * j] > 0.0 and gap[2 * j + 1] > 0.0):
+                        unloaded_since[si, j] = np.nan
+                        continue
+                    if np.isnan(unloaded_since[si, j]):
+                        unloaded_since[si, j] = t_state
+                    if t_state - unloaded_since[si, j] >= hold:
                         built.status["stop"] = (
                             "unloaded",
-                            f"both {'left' if si == 0 else 'right'} wheels of the {name} bogie off their rails at "
-                            f"t = {t:.3f} s (unloading complete)",
+                            f"both {'left' if si == 0 else 'right'} wheels of the {name} bogie off their rails from "
+                            f"t = {unloaded_since[si, j]:.3f} s to {t_state:.3f} s (unloading complete for "
+                            f"{hold * 1e3:.0f} ms, the metrics' post-processing window)",
                         )
                         return False
             if np.any(gap > lift_lim):
@@ -644,7 +662,7 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
                 built.status["stop"] = (
                     "wheel_lift",
                     f"wheelset {iw + 1} {'left' if si == 0 else 'right'} wheel {gap[iw] * 1e3:.1f} mm off its rail at "
-                    f"t = {t:.3f} s (limit {lift_lim * 1e3:.1f} mm, the flange height)",
+                    f"t = {t_state:.3f} s (limit {lift_lim * 1e3:.1f} mm, the flange height)",
                 )
                 return False
         f, m = loads_at(wind, t, train_speed=speed, heading=heading, cg_height=hc, gust_start=gust_start)

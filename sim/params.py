@@ -358,10 +358,16 @@ class Solver(Strict):
 class Postprocess(Strict):
     """How the metrics are read from the histories."""
 
-    method: Literal["raw", "lowpass", "sliding_mean", "percentile"] = "raw"
+    method: Literal["raw", "lowpass", "sliding_mean", "percentile", "section_percentile"] = "raw"
     lowpass_hz: float = Field(default=20.0, gt=0)
     window_length_m: float = Field(default=2.0, gt=0)
     percentile: float = Field(default=99.85, gt=0, le=100)
+    section_length_m: float = Field(
+        default=100.0,
+        gt=0,
+        description="section_percentile: length of the track sections the percentile is taken in (ASSUMED 100 m; "
+        "EN 14363 evaluates per track section)",
+    )
     skip_time_s: float = Field(default=0.0, ge=0)
 
 

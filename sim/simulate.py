@@ -21,7 +21,7 @@ from .params import Scenario, apply_design
 # Bump when the model's physics change, or when a parameter's default changes: both invalidate
 # stored results. A new parameter whose default keeps the old behaviour needs no bump: hashes
 # are taken over the non-default values only, so adding it leaves existing hashes unchanged.
-MODEL_VERSION = "3"
+MODEL_VERSION = "4"
 
 
 def _file_digest(path: Path) -> str:

@@ -25,6 +25,42 @@ class ModelMismatchError(ValueError):
     """A stored surrogate was trained for another design space or metric set."""
 
 
+class SurrogateFitError(RuntimeError):
+    """A surrogate could not be fitted to the data (the message says which output and why)."""
+
+
+# diagonal jitter tried in turn when a GP's kernel matrix is not positive definite (in the units of
+# the normalised outputs, whose variance is 1): sklearn's default first, then larger
+GP_ALPHA_LADDER = (1e-10, 1e-8, 1e-6, 1e-4, 1e-2)
+
+
+def condition_gp(kernel, u: np.ndarray, y: np.ndarray, *, seed: int, optimise: bool, restarts: int = 2):
+    """A GaussianProcessRegressor on (u (n, d), y (n,)), its kernel fitted (``optimise``) or fixed,
+    with the smallest jitter of :data:`GP_ALPHA_LADDER` that makes the kernel matrix positive
+    definite. Raises :class:`SurrogateFitError` when none does."""
+    from sklearn.gaussian_process import GaussianProcessRegressor
+
+    errors = []
+    for alpha in GP_ALPHA_LADDER:
+        gp = GaussianProcessRegressor(
+            kernel=kernel,
+            alpha=alpha,
+            normalize_y=True,
+            random_state=seed,
+            n_restarts_optimizer=restarts if optimise else 0,
+            optimizer="fmin_l_bfgs_b" if optimise else None,
+        )
+        try:
+            return gp.fit(u, y)
+        except (np.linalg.LinAlgError, ValueError) as exc:  # sklearn: "not returning a positive definite matrix"
+            errors.append(f"alpha {alpha:g}: {str(exc).splitlines()[0][:160]}")
+    raise SurrogateFitError(
+        f"Gaussian process on {len(u)} samples: the kernel matrix stays singular with every jitter tried ("
+        + "; ".join(errors)
+        + ")"
+    )
+
+
 @dataclass(frozen=True)
 class Settings:
     kind: str = "paper_mlp"  # paper_mlp | ensemble | gp
@@ -136,7 +172,6 @@ class Surrogate:
         import warnings
 
         from sklearn.exceptions import ConvergenceWarning
-        from sklearn.gaussian_process import GaussianProcessRegressor
         from sklearn.gaussian_process.kernels import ConstantKernel, Matern, WhiteKernel
 
         u = (X - self.lower) / (self.upper - self.lower)
@@ -152,11 +187,12 @@ class Surrogate:
                 kernel = ConstantKernel(1.0) * Matern(length_scale=np.ones(X.shape[1]), nu=2.5) + WhiteKernel(
                     1e-4, noise_level_bounds=(1e-10, 1e-1)
                 )
-                gp = GaussianProcessRegressor(
-                    kernel=kernel, normalize_y=True, random_state=self.settings.seed, n_restarts_optimizer=2
-                ).fit(u[sub], t[sub, j])
-                if len(sub) < len(u):
-                    gp = GaussianProcessRegressor(kernel=gp.kernel_, normalize_y=True, optimizer=None).fit(u, t[:, j])
+                try:
+                    gp = condition_gp(kernel, u[sub], t[sub, j], seed=self.settings.seed, optimise=True)
+                    if len(sub) < len(u):
+                        gp = condition_gp(gp.kernel_, u, t[:, j], seed=self.settings.seed, optimise=False)
+                except SurrogateFitError as exc:
+                    raise SurrogateFitError(f"output {self.names_out[j]!r}: {exc}") from None
                 gps.append(gp)
         return gps
 

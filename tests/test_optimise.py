@@ -180,8 +180,11 @@ def _loop(prob, rec, evaluator, s, make, limit=3.0, **kw):
 
 
 def test_loop_converges_on_shifted_dtlz2():
-    """Measured: the paper-style MLP loop meets 35 % at cycle 7 (60 + 8 x 6 evaluations)."""
-    prob, rec, evaluator, s, make = _setup(max_cycles=10)
+    """The paper-style MLP loop meets its 35 % criterion on a smooth 9-variable problem. Which cycle
+    depends on the SIMD kernels torch picks (measured: cycle 7 on an AVX-512 machine, 13 with
+    ATEN_CPU_CAPABILITY=avx2, 15 with =default; the criterion of 6 random re-simulations scatters by
+    ±15 points from cycle to cycle), so the budget is 25 cycles, not the cycle."""
+    prob, rec, evaluator, s, make = _setup(max_cycles=25)
     out = _loop(prob, rec, evaluator, s, make)
     assert out["converged"], rec.cycles
     last = rec.cycles[out["final_cycle"]]
@@ -378,3 +381,17 @@ def test_final_polish_improves_predictions_within_the_trust_region():
     d = np.sqrt(((out["X"][:, None, :] - X[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
     assert np.all(d <= r + 1e-9)
     assert decision_front(model, front, prob.lower, prob.upper, limits, replace(s, polish="off"), X, Y) is front
+
+
+def test_a_surrogate_that_cannot_be_fitted_stops_the_loop_with_the_reason():
+    from surrogate.model import SurrogateFitError
+
+    prob, rec, evaluator, s, make = _setup(max_cycles=3)
+
+    class Unfittable:
+        def fit(self, X, Y):
+            raise SurrogateFitError("output 'm0': kernel matrix singular")
+
+    out = _loop(prob, rec, evaluator, s, lambda: Unfittable())
+    assert not out["converged"] and out["final_cycle"] is None
+    assert "could not be fitted to 60 simulations" in out["reason"] and "singular" in out["reason"]

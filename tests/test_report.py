@@ -173,34 +173,36 @@ def test_optimistic_pool_is_stored_and_its_picks_are_simulated(report):
 
 
 def test_final_polish_is_guarded_by_the_final_surrogates_training_data(report):
-    """The polished front keeps every moved point no farther from the designs the final surrogate
-    was trained on than it started; the cycle's own re-simulations are not part of that data, so a
-    re-simulated front point may still move."""
+    """The polished front is the final cycle's front polished with the guards fed the data the final
+    surrogate was trained on (not the cycle's own re-simulations): polishing it again here from the
+    stored surrogate and those samples gives the stored front exactly, and no moved point ends
+    farther from those samples than it started. Which points move depends on the machine's floating
+    point (issue 19), so that is not asserted."""
     import json
 
     import numpy as np
 
+    from optimise.loop import decision_front
     from optimise.problem import nearest_distance
-    from pipeline.config import load as load_config
-    from pipeline.stages import load_front_file
-    from pipeline.store import RunStore
+    from pipeline.stages import StoreRecorder, load_front_file, loop_settings, successful_rows, training_data
 
-    st = RunStore(report.parent.parent, writer=False, create=False)
-    c = st.cycles()[0]
-    raw = load_front_file(st.root / c["front_path"])
-    polished = load_front_file(st.root / json.loads(st.get_meta("chosen"))["front_path"])
-    rows = [r for r in st.simulations("WHERE status = 'ok'") if r["origin"] != "single"]
-    st.close()
-    space = load_config(CONFIGS / "quick.yaml", SMALL).experiment.design_space_obj()
-    trained_on = np.array([space.vector(r["design"], check_bounds=False) for r in rows[: c["n_train"]]])
+    study = open_study(load(CONFIGS / "quick.yaml", SMALL), report.parent.parent, writer=False)
+    try:
+        rec = StoreRecorder(study)
+        c = study.store.cycles()[0]
+        raw = load_front_file(study.store.root / c["front_path"])
+        polished = load_front_file(study.store.root / json.loads(study.store.get_meta("chosen"))["front_path"])
+        X, Y = training_data(study, successful_rows(study))
+        X, Y = X[: c["n_train"]], Y[: c["n_train"]]
+        lo, hi = study.space.lower, study.space.upper
+        again = decision_front(rec.load_surrogate(0), raw, lo, hi, study.limits, loop_settings(study), X, Y)
+    finally:
+        study.store.close()
+    assert np.array_equal(again["X"], polished["X"]) and np.array_equal(again["F"], polished["F"])
     moved = ~np.all(np.isclose(polished["X"], raw["X"]), axis=1)
-    assert moved.any()
-    d0 = nearest_distance(raw["X"], trained_on, space.lower, space.upper)
-    d1 = nearest_distance(polished["X"], trained_on, space.lower, space.upper)
+    d0 = nearest_distance(raw["X"], X, lo, hi)
+    d1 = nearest_distance(polished["X"], X, lo, hi)
     assert np.all(d1[moved] <= d0[moved] + 1e-12)
-    n_pool = len(raw["pool_X"])
-    resimulated = [i - n_pool for i in c["infill_ids"] if i >= n_pool]
-    assert resimulated and moved[resimulated].any()
 
 
 def test_decision_is_confirmed_on_the_shortlists_simulations(report):
@@ -216,6 +218,7 @@ def test_decision_is_confirmed_on_the_shortlists_simulations(report):
     st = RunStore(report.parent.parent, writer=False, create=False)
     chosen = json.loads(st.get_meta("chosen"))
     sims = st.simulations()
+    n_front = st.cycles()[-1]["n_front"]
     st.close()
     exp = load(CONFIGS / "quick.yaml", SMALL).experiment
     limits = [getattr(exp.limits, k) for k in METRIC_KEYS]
@@ -225,7 +228,7 @@ def test_decision_is_confirmed_on_the_shortlists_simulations(report):
 
     ok = {r["id"]: ratio(r) for r in sims if r["status"] == "ok" and r["origin"] != "single"}
     short = chosen["shortlist"]
-    assert len(short) == 3 and len({e["front_index"] for e in short}) == 3
+    assert len(short) == min(3, n_front) and len({e["front_index"] for e in short}) == len(short)
     pred = [e["score_predicted"] for e in short]
     assert pred == sorted(pred)
     for e in short:

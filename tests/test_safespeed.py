@@ -112,3 +112,93 @@ def test_cwc_writes_the_curve_and_its_plot(tmp_path):
     assert crit[1] < crit[0]  # faster trains meet a stronger relative wind: lower critical wind
     for name in ("cwc.json", "cwc.csv", "cwc.png"):
         assert (tmp_path / name).stat().st_size > 100
+
+
+SHORT_CURVE = (
+    "scenario.track=tracks/curve_r7000_tbt3352.yaml",
+    "scenario.track.layout.transition_in=100 m",
+    "scenario.track.layout.circle=60 m",
+    "scenario.track.layout.transition_out=100 m",
+)
+
+
+@pytest.mark.slow
+def test_an_early_unloading_stop_fails_only_runs_whose_full_metric_fails():
+    """Property over speeds, winds and radii on irregular track (issue 17): whenever the model ends
+    a run early as 'unloaded', the same run simulated to its end breaks the criterion too; and the
+    search's evaluator never reports an 'unloaded' run whose own metric holds."""
+    from sampling.safespeed import stopping_early, with_radius, with_wind, without_early_stop
+    from sim.simulate import simulate
+
+    crit = Criterion("en14067_unloading", 0.9)
+    straight = scenario("scenario.wind=loads/crh380a_aero_assumed.yaml", "scenario.solver.end_time=3 s",
+                        "scenario.wind.ramp_time=1 s")  # fmt: skip
+    curve = scenario("scenario.wind=loads/crh380a_aero_assumed.yaml", "scenario.wind.ramp_time=1 s", *SHORT_CURVE)
+    cases = [(straight, None, 300, 30), (straight, None, 350, 45), (curve, 4500.0, 300, 20), (curve, 7000.0, 250, 40)]
+    stopped = 0
+    for base, radius, v_kmh, wind in cases:
+        sc = with_speed(with_wind(with_radius(base, radius), wind), v_kmh / 3.6)
+        early = simulate(stopping_early(sc, crit))
+        full = simulate(without_early_stop(sc))
+        assert full["status"] in ("ok", "wheel_lift", "flange_climb"), full["reason"]
+        if early["status"] == "unloaded":
+            stopped += 1
+            assert crit.broken_by(early["metrics"]["en14067_unloading"]), early
+            assert crit.broken_by(full["metrics"]["en14067_unloading"]), (v_kmh, wind, radius, full["metrics"])
+        elif full["status"] == "ok":  # not stopped: the run is the full run
+            assert early["metrics"]["en14067_unloading"] == pytest.approx(full["metrics"]["en14067_unloading"])
+    assert stopped >= 1  # 45 m/s across the track at 350 km/h unloads the leeward side completely
+
+
+def test_full_unloading_window_makes_every_postprocessed_unloading_complete():
+    """Both wheels of one bogie side carrying nothing for the window: every post-processing method
+    reads ΔQ/Q0 and D at least 0.9 (the premise of the early stop)."""
+    import numpy as np
+
+    from sim.metrics import compute_metrics, full_unloading_window
+    from sim.params import Postprocess
+
+    fs, p_st, speed, duration = 500.0, 60e3, 97.2, 20.0
+    t = np.arange(0.0, duration, 1.0 / fs)
+    for pp in (Postprocess(method=m) for m in ("raw", "lowpass", "sliding_mean", "percentile", "section_percentile")):
+        hold = full_unloading_window(pp, 255.0, speed, duration)
+        P = np.full((8, t.size), p_st) + 3e3 * np.sin(2 * np.pi * 7.0 * t)
+        Q = np.zeros_like(P)
+        gone = (t >= 10.0) & (t < 10.0 + hold)
+        P[5, gone] = P[7, gone] = 0.0  # rear bogie, right wheels
+        P[4, gone] = P[6, gone] = 2 * p_st
+        m = compute_metrics(P, Q, t, static_wheel_load=p_st, pp=pp, output_rate=255.0, speed=speed)["metrics"]
+        assert m["en14067_unloading"] >= 0.9 and m["overturning_coefficient"] >= 0.9, (pp.method, m)
+        shorter = (t >= 10.0) & (t < 10.0 + 0.3 * hold)
+        P2 = np.full((8, t.size), p_st)
+        P2[5, shorter] = P2[7, shorter] = 0.0
+        m2 = compute_metrics(P2, Q, t, static_wheel_load=p_st, pp=pp, output_rate=255.0, speed=speed)["metrics"]
+        if pp.method != "raw":  # a shorter unloading is not read as complete by a windowed metric
+            assert m2["en14067_unloading"] < 0.9, (pp.method, m2)
+
+
+def test_an_unloaded_stop_whose_metric_holds_is_simulated_again_in_full():
+    """The evaluator trusts an early stop only where its own metric breaks the criterion."""
+    from sampling.safespeed import _evaluator
+
+    class Fake:
+        def __init__(self):
+            self.calls = []
+
+        def run(self, fn, queue):
+            for tid, (sc, _design) in queue:
+                self.calls.append((tid, sc.solver.stop_at_full_unloading))
+                if sc.solver.stop_at_full_unloading and tid == 0:
+                    r = {"status": "unloaded", "metrics": {"en14067_unloading": 0.5}}
+                elif sc.solver.stop_at_full_unloading and tid == 1:
+                    r = {"status": "unloaded", "metrics": {"en14067_unloading": 1.0}}
+                else:
+                    r = {"status": "ok", "metrics": {"en14067_unloading": 0.6}}
+                yield tid, {"kind": "result", "value": r}
+
+    base = scenario("scenario.solver.stop_at_full_unloading=true")
+    ex = Fake()
+    out = _evaluator(lambda i, x: base, {}, ex, 0, Criterion("en14067_unloading", 0.9))([(0, 1.0), (0, 2.0)])
+    assert ex.calls == [(0, True), (1, True), (0, False)]
+    (first, r0), (second, r1) = out[0]
+    assert (first, r0["status"], second, r1["status"]) == (1.0, "ok", 2.0, "unloaded")

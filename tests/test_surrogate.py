@@ -128,3 +128,47 @@ def test_gp_hyperparameters_from_a_subset_still_condition_on_every_sample():
     assert np.all(e_sub < 0.05) and np.all(e_sub < 3 * e_full + 1e-3)
     for a, b in zip(sub.gps_, full.gps_, strict=True):  # conditioned on all 120 samples
         assert a.X_train_.shape == b.X_train_.shape == (120, 9)
+
+
+def test_a_gp_whose_kernel_matrix_is_singular_gets_jitter_instead_of_crashing():
+    """Length scales at their bound (no input matters) and noise 1e-10: sklearn's Cholesky fails;
+    the fit escalates the diagonal jitter and conditions anyway (issue 19)."""
+    from sklearn.gaussian_process import GaussianProcessRegressor
+    from sklearn.gaussian_process.kernels import ConstantKernel, Matern, WhiteKernel
+
+    from surrogate.model import GP_ALPHA_LADDER, condition_gp
+
+    rng = np.random.default_rng(0)
+    u = rng.uniform(0, 1, (400, 9))
+    y = np.sin(3 * u[:, 0])
+    kernel = ConstantKernel(1e5) * Matern(length_scale=[1e5] * 9, nu=2.5) + WhiteKernel(1e-10)
+    with pytest.raises(np.linalg.LinAlgError):
+        GaussianProcessRegressor(kernel=kernel, normalize_y=True, optimizer=None).fit(u, y)
+    gp = condition_gp(kernel, u, y, seed=0, optimise=False)
+    assert gp.alpha > GP_ALPHA_LADDER[0]
+    assert np.all(np.isfinite(gp.predict(u[:20], return_std=True)))
+
+
+def test_a_gp_fit_that_cannot_succeed_raises_one_error_with_the_reason():
+    from surrogate.model import Settings, Surrogate, SurrogateFitError
+
+    X = np.random.default_rng(1).uniform(0, 1, (30, 3))
+    Y = np.column_stack([X[:, 0], X[:, 0] ** 2])
+    Y[4, 1] = np.nan
+    model = Surrogate(Settings(kind="gp", output_scales={}), ["a", "b", "c"], ["m0", "m1"], np.zeros(3), np.ones(3))
+    with pytest.raises(SurrogateFitError, match="output 'm1'.*NaN"):
+        model.fit(X, Y)
+
+
+def test_a_gp_on_an_objective_that_ignores_most_inputs_fits_on_a_subset_and_all_samples():
+    from surrogate.model import Settings, Surrogate
+
+    rng = np.random.default_rng(2)
+    X = rng.uniform(0, 1, (300, 9))
+    Y = np.column_stack([X[:, 0] + 1.0, 2.0 * X[:, 0] ** 2 + 1.0, np.exp(X[:, 1])])
+    st = Settings(kind="gp", gp_hyper_max=40, output_scales={}, seed=3)
+    model = Surrogate(st, [f"x{i}" for i in range(9)], ["a", "b", "c"], np.zeros(9), np.ones(9)).fit(X, Y)
+    Xt = rng.uniform(0, 1, (50, 9))
+    mean, std = model.predict(Xt)
+    truth = np.column_stack([Xt[:, 0] + 1.0, 2.0 * Xt[:, 0] ** 2 + 1.0, np.exp(Xt[:, 1])])
+    assert np.all(np.isfinite(std)) and np.abs(mean - truth).max() < 1e-2
