@@ -17,6 +17,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from sampling.designspace import DesignSpace, Variable
+from sampling.realisations import RobustSpec, with_track_seed
 from sim.params import DESIGN_FIELDS, Postprocess, Scenario, Solver, Track, Vehicle, Wind
 from sim.units import UnitError, factor, parse
 
@@ -212,6 +213,13 @@ class Experiment(Strict):
     sampling: SamplingSpec = SamplingSpec()
     surrogate: SurrogateSpec = SurrogateSpec()
     optimiser: OptimiserSpec = OptimiserSpec()
+    robust: RobustSpec | None = Field(
+        None,
+        description="judge every design over several track realisations (track_seeds, the same for every "
+        "design), its metrics aggregated (mean | max | mean_plus_k_sigma with k | cvar with alpha), and verify "
+        "the chosen design against the benchmark on verify_seeds never used to train or choose; "
+        "None: one realisation, the track file's seed (the paper)",
+    )
 
     @model_validator(mode="after")
     def _design_names(self):
@@ -405,7 +413,14 @@ def load(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> Loade
             except ValidationError as exc:
                 raise ConfigError(f"load case {name!r}: " + _format(exc, path, case_sources)) from None
             cases.append((name, sc))
-    return Loaded(experiment=exp, path=path, resolved=resolved, cases=cases)
+    loaded = Loaded(experiment=exp, path=path, resolved=resolved, cases=cases)
+    if exp.robust is not None:
+        for name, sc in loaded.scenarios:
+            try:
+                with_track_seed(sc, exp.robust.track_seeds[0])
+            except ValueError as exc:
+                raise ConfigError(f"{path}: robust.track_seeds (load case {name!r}): {exc}") from None
+    return loaded
 
 
 def _format(exc: ValidationError, path: Path, sources: dict[tuple[str, ...], Path]) -> str:

@@ -176,6 +176,55 @@ def _shortlist(doc, chosen: dict, short: list[dict], by_id: dict) -> None:
         )
 
 
+def _verification(doc, chosen: dict | None, rob) -> None:
+    """The headline: the chosen design against the benchmark on track seeds never used to train or choose."""
+    doc.heading("Verdict on unseen track")
+    ver = (chosen or {}).get("verification")
+    if ver is None:
+        doc.para(
+            "Not verified yet: the chosen design and the benchmark are simulated on the verification seeds "
+            f"{list(rob.verify_seeds)} after the decision."
+            if rob.verify_seeds
+            else "WARNING: robust.verify_seeds is empty, so no improvement is verified on unseen track."
+        )
+        return
+    n = len(ver["paired_seeds"])
+    text = (
+        f"On {n} track realisations never used for training or choosing (seeds {ver['paired_seeds']}): "
+        f"{ver['verdict']}. Differences are paired (same track for both designs), (chosen − benchmark) / "
+        "benchmark, with a 95 % Student-t confidence interval over the seeds; 'shown' means the whole interval "
+        "is below zero. The scatter column is the benchmark's own standard deviation over these seeds."
+    )
+    (doc.warning if "WORSE" in ver["verdict"] or n < 2 else doc.para)(text)
+    rows = []
+    for k in METRIC_KEYS:
+        m = ver["metrics"].get(k)
+        b = np.array([ver["benchmark"][s][k] for s in map(str, ver["paired_seeds"])])
+        c = np.array([ver["chosen"][s][k] for s in map(str, ver["paired_seeds"])])
+        if m is None or not len(b):
+            rows.append([figures.UNITS[k], "—", "—", "—", "—", "—"])
+            continue
+        scatter = 100 * b.std(ddof=1) / abs(b.mean()) if len(b) > 1 else float("nan")
+        rows.append(
+            [
+                figures.UNITS[k],
+                f"{b.mean():.4g}",
+                f"{c.mean():.4g}",
+                f"{m['mean_diff_pct']:+.2f} % [{m['ci_low_pct']:+.2f}, {m['ci_high_pct']:+.2f}]",
+                f"{scatter:.1f} %",
+                m["verdict"],
+            ]
+        )
+    doc.table(
+        ["metric", "benchmark mean", "chosen mean", "paired difference [95 % CI]", "benchmark scatter (CV)",
+         "improvement"],
+        rows,
+        name="verification",
+    )  # fmt: skip
+    if ver["failed"]:
+        doc.warning("Verification runs that failed: " + "; ".join(f"{k}: {v}" for k, v in ver["failed"].items()))
+
+
 def build_report(study) -> Path:
     from surrogate.model import Surrogate
 
@@ -237,7 +286,13 @@ def build_report(study) -> Path:
 
     bvec = _vec(bench["metrics"]) if bench else None
     cvec = _vec(chosen.get("simulated")) if chosen else None
-    doc.heading("Outcome: benchmark vs chosen design")
+    rob = study.robust
+    if rob is not None:
+        _verification(doc, chosen, rob)
+    doc.heading(
+        "Outcome: benchmark vs chosen design"
+        + (f" on the {len(rob.track_seeds)} training realisations ({rob.aggregate})" if rob is not None else "")
+    )
     rows = []
 
     def cell(vec, j):

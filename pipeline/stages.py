@@ -26,6 +26,7 @@ from surrogate.quality import cross_validate
 from .config import Loaded
 from .errors import StoreError
 from .provenance import versions
+from .robust import simulate_robust, verify
 from .store import RunStore
 
 
@@ -48,6 +49,11 @@ class Study:
     def cases(self) -> tuple:
         """Load cases ((name, scenario), …); one entry when the config lists none."""
         return tuple(self.loaded.scenarios)
+
+    @property
+    def robust(self):
+        """The environment set (sampling.realisations.RobustSpec), or None: one realisation."""
+        return self.exp.robust
 
     @property
     def limits(self) -> np.ndarray:
@@ -96,7 +102,10 @@ def executor_for(s, workers: int | None = None, scheduler: str | None = None):
 
 
 def simulate_designs(study: Study, X: np.ndarray, origin: str, cycle: int | None, executor, progress=None) -> list[int]:
-    """Plan designs X (k, d) in the store and simulate those not already done."""
+    """Plan designs X (k, d) in the store and simulate those not already done (with a ``robust``
+    section: each on every training seed, aggregated; pipeline/robust.py)."""
+    if study.robust is not None:
+        return simulate_robust(study, X, origin, cycle, executor, progress)
     cases = study.cases
     space = study.space
     plan = []
@@ -380,6 +389,13 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
                 ],
             }
             study.store.set_meta("chosen", chosen)
+            if study.robust is not None and study.robust.verify_seeds:
+                n_ver = len(study.robust.verify_seeds)
+                log(f"verifying the chosen design against the benchmark on {n_ver} unseen track seeds")
+                bench = study.space.as_dict(study.space.benchmark())
+                chosen["verification"] = verify(study, {"chosen": chosen["design"], "benchmark": bench}, executor)
+                log(f"verification: {chosen['verification']['verdict']}")
+                study.store.set_meta("chosen", chosen)
     study.store.set_meta("loop", {**out, "wall_time_s": time.perf_counter() - t0})
     return {**out, "chosen": chosen}
 
@@ -407,11 +423,20 @@ def status(run_dir: str | Path) -> dict:
             "by_status": store.counts(),
             "cycles": cycles,
             "converged": bool(json.loads(loop)["converged"]) if loop else False,
-            "chosen": (
-                {k: v for k, v in json.loads(chosen).items() if k in ("design", "predicted", "simulated")}
-                if chosen
-                else None
-            ),
+            "chosen": _status_chosen(json.loads(chosen)) if chosen else None,
         }
     finally:
         store.close()
+
+
+def _status_chosen(chosen: dict) -> dict:
+    out = {k: v for k, v in chosen.items() if k in ("design", "predicted", "simulated")}
+    ver = chosen.get("verification")
+    if ver:
+        out["verification"] = {
+            k: {f: m[f] for f in ("mean_diff_pct", "ci_low_pct", "ci_high_pct", "n", "verdict")}
+            for k, m in ver["metrics"].items()
+            if m
+        }
+        out["verification_verdict"] = ver["verdict"]
+    return out

@@ -60,6 +60,23 @@ CREATE TABLE IF NOT EXISTS cycles (
     stage TEXT NOT NULL,             -- trained | optimised | evaluated
     created_at REAL NOT NULL
 );
+CREATE TABLE IF NOT EXISTS realisations (
+    id INTEGER PRIMARY KEY AUTOINCREMENT,
+    model_hash TEXT NOT NULL UNIQUE, -- of this one simulation (design, load case, track seed)
+    design TEXT NOT NULL,            -- JSON {name: value} in design units
+    load_case TEXT NOT NULL,
+    seed INTEGER NOT NULL,           -- track irregularity realisation
+    role TEXT NOT NULL,              -- train (part of a design's aggregate) | verify (unseen track)
+    status TEXT NOT NULL,
+    reason TEXT,
+    metrics TEXT,                    -- JSON
+    max_location TEXT,               -- JSON
+    wall_time_s REAL,
+    simulated_time_s REAL,
+    attempts INTEGER NOT NULL DEFAULT 0,
+    created_at REAL NOT NULL,
+    finished_at REAL
+);
 CREATE TABLE IF NOT EXISTS artefacts (
     name TEXT PRIMARY KEY, path TEXT NOT NULL, kind TEXT NOT NULL, created_at REAL NOT NULL
 );
@@ -212,6 +229,54 @@ class RunStore:
                     sim_id,
                 ),
             )
+
+    # --- realisations: one simulation of a design on one track seed in one load case (robust objectives)
+    def plan_realisations(self, runs: list[tuple[str, dict[str, float], str, int, str]]) -> list[int]:
+        """Insert planned realisation runs (model_hash, design, load case, seed, role) unless known;
+        the ids in the given order (a run already stored, e.g. the benchmark's, is reused)."""
+        ids = []
+        now = time.time()
+        with self.transaction() as db:
+            for h, design, case, seed, role in runs:
+                row = db.execute("SELECT id FROM realisations WHERE model_hash = ?", (h,)).fetchone()
+                if row is None:
+                    cur = db.execute(
+                        "INSERT INTO realisations(model_hash, design, load_case, seed, role, status, created_at)"
+                        " VALUES(?, ?, ?, ?, ?, 'pending', ?)",
+                        (h, json.dumps(design), case, int(seed), role, now),
+                    )
+                    ids.append(int(cur.lastrowid))
+                else:
+                    ids.append(int(row["id"]))
+        return ids
+
+    def record_realisation(self, run_id: int, result: dict) -> None:
+        """Commit one finished realisation run (any status) immediately."""
+        with self.transaction() as db:
+            db.execute(
+                "UPDATE realisations SET status = ?, reason = ?, metrics = ?, max_location = ?, wall_time_s = ?,"
+                " simulated_time_s = ?, attempts = attempts + 1, finished_at = ? WHERE id = ?",
+                (
+                    result.get("status", "error"),
+                    result.get("reason"),
+                    json.dumps(result.get("metrics")),
+                    json.dumps(result.get("max_location")),
+                    result.get("wall_time_s"),
+                    result.get("simulated_time_s"),
+                    time.time(),
+                    run_id,
+                ),
+            )
+
+    def realisations(self, ids: list[int] | None = None) -> list[dict]:
+        """Realisation runs (all, or ``ids`` in that order)."""
+        cols = ("design", "metrics", "max_location")
+        if ids is None:
+            return _decoded(self.db.execute("SELECT * FROM realisations ORDER BY id").fetchall(), cols)
+        marks = ", ".join("?" * len(ids))
+        rows = self.db.execute(f"SELECT * FROM realisations WHERE id IN ({marks})", tuple(ids)).fetchall()
+        by_id = {r["id"]: r for r in _decoded(rows, cols)}
+        return [by_id[i] for i in ids if i in by_id]
 
     def mark_retry(self, sim_id: int, reason: str) -> None:
         with self.transaction() as db:

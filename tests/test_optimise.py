@@ -8,6 +8,9 @@ from optimise.loop import LoopSettings, run_loop
 from optimise.testproblems import ShiftedProblem
 from surrogate.model import Settings, Surrogate
 
+# results pass through trained networks: CI runs these again under other SIMD kernels (.ci/run)
+pytestmark = pytest.mark.numerics
+
 
 def test_criterion_on_hand_made_numbers():
     o = np.array([[1.1, 2.0], [0.9, 2.2]])

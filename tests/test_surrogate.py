@@ -4,6 +4,9 @@ import pytest
 from surrogate.model import ModelMismatchError, Settings, Surrogate
 from surrogate.scaling import scale_inputs, scale_outputs, unscale_inputs, unscale_outputs
 
+# results pass through trained networks: CI runs these again under other SIMD kernels (.ci/run)
+pytestmark = pytest.mark.numerics
+
 NAMES = [
     "derailment_coefficient",
     "vertical_force_kN",

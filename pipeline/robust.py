@@ -1,0 +1,162 @@
+"""Robust objectives over the run store: every design on the same track seeds, verification on unseen ones.
+
+With a ``robust`` section a design's stored row (table ``simulations``) holds the aggregate of its
+metrics over the training seeds; each (design, seed, load case) is a separate simulation task,
+stored in table ``realisations`` with its own status and maxima, deduplicated by model hash and
+resumed one by one. A design's row is completed (aggregated) the moment its last realisation
+finishes, so a killed study resumes at the realisation it stopped at.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+
+import numpy as np
+
+from sampling.cases import combine
+from sampling.realisations import RobustSpec, aggregate, paired_difference, with_track_seed
+from sampling.runner import run_batch
+from sim.metrics import METRIC_KEYS
+from sim.simulate import model_hash
+
+
+def _runs(cases, seeds, design_si: dict, design: dict, role: str) -> tuple[list[tuple], list]:
+    """Realisation runs of one design: store rows (hash, design, case, seed, role) and scenarios."""
+    rows, scen = [], []
+    for seed in seeds:
+        for name, sc in cases:
+            s = with_track_seed(sc, seed)
+            rows.append((model_hash(s, design_si), design, name, int(seed), role))
+            scen.append(s)
+    return rows, scen
+
+
+def robust_hash(cases, spec: RobustSpec, design_si: dict) -> str:
+    """Hash of a design's aggregate: the aggregate settings and every training run's model hash."""
+    rows, _ = _runs(cases, spec.track_seeds, design_si, {}, "train")
+    head = json.dumps({"aggregate": spec.aggregate, "k": spec.k, "alpha": spec.alpha}, sort_keys=True)
+    return hashlib.sha256("|".join([head, *(f"{r[2]}:{r[3]}:{r[0]}" for r in rows)]).encode()).hexdigest()[:24]
+
+
+def _per_seed(rows: list[dict], n_cases: int) -> list[tuple[int, dict]]:
+    """Realisation rows (seed-major, cases in order) as [(seed, result worst over the cases)]."""
+    out = []
+    for i in range(0, len(rows), n_cases):
+        group = rows[i : i + n_cases]
+        res = [(r["load_case"], r) for r in group]
+        out.append((group[0]["seed"], res[0][1] if n_cases == 1 else combine(res)))
+    return out
+
+
+def run_realisations(study, plans: dict[int, tuple[list[tuple], list]], executor, on_done) -> None:
+    """Simulate the pending runs of ``plans`` ({owner: (rows, scenarios)}); ``on_done(owner, rows)``
+    is called once all of an owner's runs are stored (at once for an owner already complete)."""
+    store = study.store
+    ids_of, owners, scen, tasks = {}, {}, {}, []
+    for owner, (rows, scens) in plans.items():
+        ids = store.plan_realisations(rows)
+        ids_of[owner] = ids
+        for rid, row, s in zip(ids, rows, scens, strict=True):
+            owners.setdefault(rid, []).append(owner)
+            if rid not in scen:
+                scen[rid] = s
+                tasks.append((rid, row[1]))
+    pending = {r["id"] for r in store.realisations(list(scen)) if r["status"] == "pending"}
+    tasks = [(rid, study.space.to_si(study.space.vector(d, check_bounds=False))) for rid, d in tasks if rid in pending]
+    waiting = {owner: {i for i in ids if i in pending} for owner, ids in ids_of.items()}
+    for owner, left in waiting.items():
+        if not left:
+            on_done(owner, store.realisations(ids_of[owner]))
+
+    def on_result(rid, result):
+        store.record_realisation(rid, result)
+        for owner in owners[rid]:
+            waiting[owner].discard(rid)
+            if not waiting[owner]:
+                on_done(owner, store.realisations(ids_of[owner]))
+
+    if tasks:
+        run_batch(tasks, {rid: scen[rid] for rid, _ in tasks}, executor, retries=study.exp.sampling.retries,
+                  on_result=on_result)  # fmt: skip
+
+
+def simulate_robust(study, X: np.ndarray, origin: str, cycle: int | None, executor, progress=None) -> list[int]:
+    """Plan designs X (k, d) and simulate each on every training seed × load case; a design's row
+    gets the aggregate of its per-seed metrics (each worst over the load cases)."""
+    spec, cases, space, store = study.robust, study.cases, study.space, study.store
+    plan = []
+    for x in np.atleast_2d(X):
+        space.check(x)
+        plan.append((robust_hash(cases, spec, space.to_si(x)), space.as_dict(x)))
+    ids = store.plan(plan, origin, cycle)
+    todo = store.pending(ids)
+    if progress:
+        progress.start(len(ids), already=len(ids) - len(todo))
+    plans = {}
+    for r in todo:
+        si = space.to_si(space.vector(r["design"], check_bounds=False))
+        plans[r["id"]] = _runs(cases, spec.track_seeds, si, r["design"], "train")
+
+    def on_done(design_id, rows):
+        result = aggregate(_per_seed(rows, len(cases)), spec)
+        store.record(design_id, result)
+        if progress:
+            progress.advance(result.get("status") == "ok")
+
+    run_realisations(study, plans, executor, on_done)
+    if progress:
+        progress.stop()
+    return ids
+
+
+def verify(study, designs: dict[str, dict], executor) -> dict:
+    """``designs`` {"chosen": design, "benchmark": design} (design units) on every verification seed
+    × load case (unseen track): per metric the paired difference chosen − benchmark [%] with a 95 %
+    confidence interval over the seeds both completed, and its verdict."""
+    spec, cases, space = study.robust, study.cases, study.space
+    plans = {
+        name: _runs(cases, spec.verify_seeds, space.to_si(space.vector(d, check_bounds=False)), d, "verify")
+        for name, d in designs.items()
+    }
+    per: dict[str, dict[int, dict]] = {}
+
+    def on_done(name, rows):
+        per[name] = dict(_per_seed(rows, len(cases)))
+
+    run_realisations(study, plans, executor, on_done)
+    chosen, bench = per["chosen"], per["benchmark"]
+    both = [s for s in spec.verify_seeds if chosen[s]["status"] == "ok" and bench[s]["status"] == "ok"]
+    failed = {
+        f"{name} seed {s}": f"{per[name][s]['status']}: {per[name][s].get('reason')}"
+        for name in ("chosen", "benchmark")
+        for s in spec.verify_seeds
+        if per[name][s]["status"] != "ok"
+    }
+    metrics = {}
+    for k in METRIC_KEYS:
+        c = np.array([chosen[s]["metrics"][k] for s in both])
+        b = np.array([bench[s]["metrics"][k] for s in both])
+        metrics[k] = paired_difference(c, b) if len(both) else None
+    return {
+        "seeds": list(spec.verify_seeds),
+        "paired_seeds": both,
+        "failed": failed,
+        "metrics": metrics,
+        "verdict": verdict(metrics),
+        "chosen": {str(s): chosen[s]["metrics"] for s in both},
+        "benchmark": {str(s): bench[s]["metrics"] for s in both},
+    }
+
+
+def verdict(metrics: dict) -> str:
+    """One sentence: in how many metrics an improvement is shown, and where it is worse."""
+    from .figures import UNITS
+
+    shown = [UNITS[k] for k, m in metrics.items() if m and m["verdict"] == "shown"]
+    worse = [UNITS[k] for k, m in metrics.items() if m and m["verdict"] == "worse"]
+    if not any(metrics.values()):
+        return "not verified: no verification seed completed for both designs"
+    head = f"improvement shown in {len(shown)} of {len(metrics)} metrics" + (f" ({', '.join(shown)})" if shown else "")
+    tail = f"; significantly WORSE in {', '.join(worse)}" if worse else "; not significantly worse in any"
+    return head + tail

@@ -1,0 +1,148 @@
+"""A design judged over several realisations of the track irregularity (robust objectives).
+
+One realisation of a random track is one sample of the environment: a raw maximum over 20 s of
+it moves by up to a quarter from one seed to the next, more than the design effects an
+optimisation finds. So a design is simulated on a set of seeds, the same for every design
+(common random numbers: differences between designs are then paired), and each metric is an
+aggregate over the seeds:
+
+* ``mean``: the mean over the seeds;
+* ``max``: the worst seed;
+* ``mean_plus_k_sigma``: mean + k · sample standard deviation;
+* ``cvar``: the conditional value at risk at level α, the mean of the worst (1 − α) share of the
+  empirical distribution (the boundary seed with its fractional weight).
+
+For the Nadal margin, worse when smaller, the aggregates take the lower side (min, mean − kσ, the
+lower tail). Each (design, seed, load case) is its own simulation task; :func:`aggregate`
+combines a design's per-seed results once they are all in.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim.metrics import LOWER_IS_WORSE
+from sim.params import Scenario, SpectrumIrregularity
+
+AGGREGATES = ("mean", "max", "mean_plus_k_sigma", "cvar")
+
+
+@dataclass(frozen=True)
+class RobustSpec:
+    """The environment set: training seeds, how metrics are aggregated over them, and the seeds
+    kept for verification only (never used to train or choose)."""
+
+    track_seeds: tuple[int, ...]
+    aggregate: str = "mean"
+    k: float = 1.0
+    alpha: float = 0.8
+    verify_seeds: tuple[int, ...] = ()
+
+    def __post_init__(self):
+        if not self.track_seeds:
+            raise ValueError("track_seeds: give at least one seed")
+        for name, seeds in (("track_seeds", self.track_seeds), ("verify_seeds", self.verify_seeds)):
+            if len(set(seeds)) != len(seeds):
+                raise ValueError(f"{name}: seeds must be distinct, got {list(seeds)}")
+        both = sorted(set(self.track_seeds) & set(self.verify_seeds))
+        if both:
+            raise ValueError(f"verify_seeds {both} are also training seeds; verification needs unseen track")
+        if self.aggregate not in AGGREGATES:
+            raise ValueError(f"aggregate {self.aggregate!r} is not one of {list(AGGREGATES)}")
+        if self.k < 0:
+            raise ValueError(f"k must be >= 0, got {self.k:g}")
+        if not 0.0 < self.alpha < 1.0:
+            raise ValueError(f"alpha must lie in (0, 1), got {self.alpha:g}")
+
+
+def with_track_seed(sc: Scenario, seed: int) -> Scenario:
+    """The scenario on realisation ``seed`` of its random track irregularity."""
+    irr = sc.track.irregularity
+    if not isinstance(irr, SpectrumIrregularity):
+        raise ValueError(
+            f"track {sc.track.name!r}: irregularity kind {irr.kind!r} has no random realisations; "
+            "track seeds need kind: spectrum"
+        )
+    irr = irr.model_copy(update={"seed": int(seed)})  # an int, the field's only constraint
+    return sc.model_copy(update={"track": sc.track.model_copy(update={"irregularity": irr})})
+
+
+def cvar(values: np.ndarray, alpha: float) -> float:
+    """Mean of the worst (largest) (1 − α) share of the empirical distribution of ``values``."""
+    v = np.sort(np.asarray(values, dtype=float))[::-1]
+    n, tail = v.size, 1.0 - alpha
+    w = np.clip(tail - np.arange(n) / n, 0.0, 1.0 / n)  # mass of each sorted value inside the tail
+    return float(np.sum(w * v) / tail)
+
+
+def aggregate_values(values, spec: RobustSpec, *, lower_is_worse: bool = False) -> float:
+    """The configured aggregate of one metric's values over the seeds (n,)."""
+    v = np.asarray(values, dtype=float)
+    sign = -1.0 if lower_is_worse else 1.0
+    x = sign * v  # larger is worse
+    if spec.aggregate == "mean":
+        out = x.mean()
+    elif spec.aggregate == "max":
+        out = x.max()
+    elif spec.aggregate == "mean_plus_k_sigma":
+        out = x.mean() + spec.k * (x.std(ddof=1) if x.size > 1 else 0.0)
+    else:
+        out = cvar(x, spec.alpha)
+    return float(sign * out)
+
+
+def aggregate(results: list[tuple[int, dict]], spec: RobustSpec) -> dict:
+    """One result of a design from its per-seed results [(seed, result)], each already worst over
+    the load cases. ``ok`` only when every seed is; otherwise the first failure, its reason naming
+    the seed, and no metrics (a missing seed leaves the aggregate unknown). ``max_location`` is the
+    worst seed's location of each maximum, with ``realisation`` = that seed; ``realisations`` keeps
+    every seed's status and metrics."""
+    out: dict = {
+        "status": "ok",
+        "reason": None,
+        "metrics": None,
+        "max_location": None,
+        "simulated_time_s": sum(r.get("simulated_time_s") or 0.0 for _, r in results),
+        "wall_time_s": sum(r.get("wall_time_s") or 0.0 for _, r in results),
+        "realisations": {str(s): {k: r.get(k) for k in ("status", "reason", "metrics")} for s, r in results},
+    }
+    bad = [(s, r) for s, r in results if r.get("status") != "ok"]
+    if bad:
+        seed, r = bad[0]
+        out["status"] = r.get("status")
+        out["reason"] = f"track realisation (seed {seed}): {r.get('reason')}"
+        return out
+    metrics, where = {}, {}
+    for key in results[0][1]["metrics"]:
+        low = key in LOWER_IS_WORSE
+        vals = np.array([r["metrics"][key] for _, r in results], dtype=float)
+        metrics[key] = aggregate_values(vals, spec, lower_is_worse=low)
+        worst = int(np.argmin(vals) if low else np.argmax(vals))
+        seed, r = results[worst]
+        loc = dict((r.get("max_location") or {}).get(key) or {})
+        loc["realisation"] = int(seed)
+        where[key] = loc
+    out["metrics"], out["max_location"] = metrics, where
+    return out
+
+
+def paired_difference(chosen: np.ndarray, benchmark: np.ndarray, *, confidence: float = 0.95) -> dict:
+    """Paired relative difference (chosen − benchmark) / benchmark [%] over common seeds (n,):
+    mean and a Student-t confidence interval, and the verdict for a metric that is better smaller:
+    ``shown`` (interval below 0), ``worse`` (above 0) or ``not shown``."""
+    from scipy import stats
+
+    c, b = np.asarray(chosen, dtype=float), np.asarray(benchmark, dtype=float)
+    d = 100.0 * (c - b) / np.abs(b)
+    n = d.size
+    mean = float(d.mean())
+    if n > 1:
+        half = float(stats.t.ppf(0.5 + confidence / 2.0, n - 1) * d.std(ddof=1) / math.sqrt(n))
+    else:
+        half = float("inf")
+    lo, hi = mean - half, mean + half
+    verdict = "shown" if hi < 0 else ("worse" if lo > 0 else "not shown")
+    return {"mean_diff_pct": mean, "ci_low_pct": lo, "ci_high_pct": hi, "n": int(n), "verdict": verdict}

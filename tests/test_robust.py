@@ -1,0 +1,189 @@
+"""Robust objectives (issue 16): aggregates over track realisations, their bad input, the paired
+verification statistics, and a small robust study end to end on the real model."""
+
+import numpy as np
+import pytest
+
+from pipeline.config import load
+from pipeline.errors import ConfigError
+from sampling.realisations import RobustSpec, aggregate, aggregate_values, cvar, paired_difference, with_track_seed
+
+from .conftest import CONFIGS, scenario
+
+
+def test_aggregates_of_known_samples():
+    v = np.array([1.0, 2.0, 3.0, 4.0])
+    assert aggregate_values(v, RobustSpec((1,), "mean")) == pytest.approx(2.5)
+    assert aggregate_values(v, RobustSpec((1,), "max")) == 4.0
+    assert aggregate_values(v, RobustSpec((1,), "mean_plus_k_sigma", k=2.0)) == pytest.approx(2.5 + 2 * v.std(ddof=1))
+    assert aggregate_values(v, RobustSpec((1,), "cvar", alpha=0.5)) == pytest.approx(3.5)  # mean of the worst half
+    # the boundary sample carries its fractional weight: worst third of [1, 2, 3] = 3 with 1/3, 2 with 1/6 of 1/2
+    assert cvar(np.array([1.0, 2.0, 3.0]), 0.5) == pytest.approx((3 / 3 + 2 / 6) / 0.5)
+    assert cvar(v, 0.75) == 4.0 and cvar(v, 0.01) == pytest.approx(np.mean(v), rel=0.02)
+    # worse when smaller (Nadal margin): the lower side
+    assert aggregate_values(v, RobustSpec((1,), "max"), lower_is_worse=True) == 1.0
+    assert aggregate_values(v, RobustSpec((1,), "cvar", alpha=0.5), lower_is_worse=True) == pytest.approx(1.5)
+
+
+def test_a_design_is_ok_only_when_every_realisation_is_and_says_which_set_each_maximum():
+    spec = RobustSpec((7, 8, 9), "mean")
+
+    def res(qp, status="ok"):
+        return {"status": status, "reason": None if status == "ok" else "wheelset 2 climbed", "metrics": {
+            "derailment_coefficient": qp, "nadal_margin": 1 - qp}, "max_location": {
+            "derailment_coefficient": {"where": "wheelset 2 left"}, "nadal_margin": {"where": "x"}}}  # fmt: skip
+
+    out = aggregate([(7, res(0.2)), (8, res(0.5)), (9, res(0.3))], spec)
+    assert out["status"] == "ok" and out["metrics"]["derailment_coefficient"] == pytest.approx(1 / 3)
+    assert out["max_location"]["derailment_coefficient"] == {"where": "wheelset 2 left", "realisation": 8}
+    assert out["max_location"]["nadal_margin"]["realisation"] == 8  # the smallest margin
+    assert set(out["realisations"]) == {"7", "8", "9"}
+    bad = aggregate([(7, res(0.2)), (8, res(0.9, "flange_climb")), (9, res(0.3))], spec)
+    assert bad["status"] == "flange_climb" and bad["metrics"] is None
+    assert bad["reason"] == "track realisation (seed 8): wheelset 2 climbed"
+
+
+def test_paired_difference_matches_a_t_interval_and_says_the_verdict():
+    from scipy import stats
+
+    b = np.array([10.0, 12.0, 11.0, 13.0, 10.5, 12.5, 11.5, 9.5])
+    c = b * np.array([0.97, 0.98, 0.96, 0.97, 0.99, 0.975, 0.965, 0.98])
+    m = paired_difference(c, b)
+    d = 100 * (c - b) / b
+    half = stats.t.ppf(0.975, 7) * d.std(ddof=1) / np.sqrt(8)
+    assert m["mean_diff_pct"] == pytest.approx(d.mean()) and m["ci_high_pct"] == pytest.approx(d.mean() + half)
+    assert m["verdict"] == "shown" and m["n"] == 8
+    assert paired_difference(b * 1.02, b)["verdict"] == "worse"
+    assert paired_difference(b, b)["verdict"] == "not shown"  # identical designs: nothing shown
+    noisy = b * np.array([0.9, 1.1, 0.95, 1.05, 0.9, 1.1, 1.0, 1.0])
+    assert paired_difference(noisy, b)["verdict"] == "not shown"
+
+
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ("robust.track_seeds=[]", "give at least one seed"),
+        ("robust.track_seeds=[1, 1]", "seeds must be distinct"),
+        ("robust.verify_seeds=[2, 9]", r"verify_seeds \[2\] are also training seeds"),
+        ("robust.aggregate=median", "aggregate 'median' is not one of"),
+        ("robust.k=-1", "k must be >= 0"),
+        ("robust.alpha=1.5", r"alpha must lie in \(0, 1\)"),
+        ("robust.seeds=[1]", "seeds"),
+    ],
+)
+def test_bad_robust_settings_are_refused_before_any_work(override, message):
+    base = ["robust.track_seeds=[1, 2]", "robust.verify_seeds=[3, 4]"]
+    with pytest.raises(ConfigError, match=message) as err:
+        load(CONFIGS / "quick.yaml", [*base, override])
+    assert "robust" in str(err.value) and "quick.yaml" in str(err.value)
+
+
+def test_track_seeds_need_a_random_irregularity():
+    with pytest.raises(ConfigError, match=r"robust.track_seeds.*kind 'none' has no random realisations"):
+        load(CONFIGS / "quick.yaml", ["robust.track_seeds=[1]", "scenario.track=tracks/straight_smooth.yaml"])
+
+
+def test_a_track_seed_changes_only_the_irregularitys_seed():
+    from sim.simulate import model_hash
+
+    sc = scenario()
+    a, b = with_track_seed(sc, 1), with_track_seed(sc, 2)
+    assert a.track.irregularity.seed == 1 and b.track.irregularity.seed == 2
+    assert a.model_dump(exclude={"track"}) == sc.model_dump(exclude={"track"})
+    assert model_hash(with_track_seed(sc, sc.track.irregularity.seed)) == model_hash(sc)
+    assert len({model_hash(a), model_hash(b), model_hash(sc)}) == 3
+
+
+ROBUST_SMALL = [
+    "scenario.solver.end_time=1 s",
+    "sampling.n_initial=4",
+    "optimiser.population=20",
+    "optimiser.generations=10",
+    "optimiser.partitions=2",
+    "optimiser.max_cycles=1",
+    "optimiser.infill_k=2",
+    "surrogate.epochs=200",
+    "surrogate.cv_folds=2",
+    "robust.track_seeds=[11, 12]",
+    "robust.verify_seeds=[21, 22, 23]",
+]
+
+
+class Counting:
+    """An executor that counts the tasks it is given."""
+
+    def __init__(self, inner):
+        self.inner, self.n = inner, 0
+
+    def run(self, fn, queue):
+        self.n += len(queue)
+        yield from self.inner.run(fn, queue)
+
+
+@pytest.mark.slow
+@pytest.mark.numerics
+def test_a_robust_study_stores_every_realisation_aggregates_verifies_and_resumes(tmp_path):
+    import json
+
+    from pipeline.stages import make_executor, open_study, stage_optimise, stage_sample, status
+    from sim.metrics import METRIC_KEYS
+    from sim.simulate import model_hash, simulate
+
+    loaded = load(CONFIGS / "quick.yaml", ROBUST_SMALL)
+    study = open_study(loaded, tmp_path)
+    ex = Counting(make_executor(study, workers=2))
+    stage_sample(study, ex)
+    assert ex.n == 2 * 5  # benchmark + 4 LHS designs, each on 2 seeds: one task per realisation
+    designs = [r for r in study.store.simulations() if r["status"] == "ok"]
+    runs = study.store.realisations()
+    assert len(designs) == 5 and len(runs) == 10 and all(r["status"] == "ok" for r in runs)
+    sc = study.scenario
+    for d in designs:
+        si = study.space.to_si(study.space.vector(d["design"]))
+        mine = {r["model_hash"]: r for r in runs}
+        per = [mine[model_hash(with_track_seed(sc, s), si)] for s in (11, 12)]
+        for k in METRIC_KEYS:  # the design's metric is the mean over its realisations (aggregate: mean)
+            assert d["metrics"][k] == pytest.approx(np.mean([r["metrics"][k] for r in per]), rel=1e-12)
+            worst = max(per, key=lambda r: r["metrics"][k])
+            assert d["max_location"][k]["realisation"] == worst["seed"]
+    # common random numbers: the benchmark's realisation is the plain run on that track seed
+    bench = next(d for d in designs if d["origin"] == "benchmark")
+    plain = simulate(with_track_seed(sc, 12), study.space.to_si(study.space.vector(bench["design"])))
+    stored = next(r for r in runs if r["seed"] == 12 and r["design"] == bench["design"])
+    assert stored["metrics"] == pytest.approx(plain["metrics"], rel=1e-9)
+    assert bench["metrics"]["derailment_coefficient"] != pytest.approx(plain["metrics"]["derailment_coefficient"])
+
+    # a run killed after one realisation finished: only the missing one is simulated again
+    lost = runs[3]
+    with study.store.transaction() as db:
+        db.execute("UPDATE realisations SET status = 'pending', metrics = NULL WHERE id = ?", (lost["id"],))
+        owner = next(d for d in designs if d["design"] == lost["design"])
+        db.execute("UPDATE simulations SET status = 'pending', metrics = NULL WHERE id = ?", (owner["id"],))
+    ex.n = 0
+    stage_sample(study, ex)
+    assert ex.n == 1
+    again = next(r for r in study.store.simulations() if r["id"] == owner["id"])
+    assert again["status"] == "ok" and again["metrics"] == pytest.approx(owner["metrics"], rel=1e-12)
+
+    stage_optimise(study, ex, log=lambda m: None)
+    chosen = json.loads(study.store.get_meta("chosen"))
+    study.store.close()
+    ver = chosen["verification"]
+    assert ver["seeds"] == [21, 22, 23] and ver["paired_seeds"] == [21, 22, 23]
+    verify_runs = [r for r in _realisation_rows(tmp_path) if r["role"] == "verify"]
+    assert len(verify_runs) == 6 or (chosen["design"] == bench["design"] and len(verify_runs) == 3)
+    st = status(tmp_path)["chosen"]
+    assert set(st["verification"]) == set(METRIC_KEYS)
+    for m in st["verification"].values():
+        assert m["n"] == 3 and m["ci_low_pct"] <= m["mean_diff_pct"] <= m["ci_high_pct"]
+        assert m["verdict"] in ("shown", "not shown", "worse")
+
+
+def _realisation_rows(path):
+    from pipeline.store import RunStore
+
+    st = RunStore(path, writer=False, create=False)
+    try:
+        return st.realisations()
+    finally:
+        st.close()
