@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from optimise.infill import candidates
+from sampling.realisations import with_track_seed
 from sim.metrics import METRIC_KEYS
 from sim.simulate import simulate
 from sim.track import describe as describe_track
@@ -89,7 +90,10 @@ def _history(study, name: str, x: np.ndarray) -> dict | None:
     if path.exists():
         d = np.load(path)
         return {k: d[k] for k in d.files}
-    r = simulate(study.cases[0][1], study.space.to_si(x), history=True)
+    sc = study.cases[0][1]
+    if study.robust is not None:  # the first training realisation
+        sc = with_track_seed(sc, study.robust.track_seeds[0])
+    r = simulate(sc, study.space.to_si(x), history=True)
     if r["status"] != "ok":
         return None
     h = {k: v for k, v in r["history"].items() if not k.endswith("_solver")}
@@ -491,7 +495,8 @@ def build_report(study) -> Path:
                 figures.histories(hb, hc, wheelset=1),
                 "histories",
                 "Lateral and vertical wheel–rail forces of both wheels of wheelset 2, car-body lateral "
-                "acceleration and roll: benchmark vs chosen",
+                "acceleration and roll: benchmark vs chosen"
+                + (f" (track seed {study.robust.track_seeds[0]})" if study.robust is not None else ""),
             )
         locs = []
         for name, row in (

@@ -11,6 +11,7 @@ from functools import partial
 from pathlib import Path
 from typing import Annotated, Literal
 
+import numpy as np
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
 
 from .units import GRAVITY, parse
@@ -395,14 +396,64 @@ DESIGN_FIELDS: dict[str, tuple[str, str]] = {
 }
 
 
+def _check_constraints(model: type[BaseModel], field: str, value: float) -> None:
+    """The schema's numeric bounds of ``model.field`` (gt/ge/lt/le) hold for ``value`` (SI)."""
+    tests = {
+        "gt": (float.__gt__, ">"),
+        "ge": (float.__ge__, ">="),
+        "lt": (float.__lt__, "<"),
+        "le": (float.__le__, "<="),
+    }
+    for c in model.model_fields[field].metadata:
+        for name, (ok, sign) in tests.items():
+            bound = getattr(c, name, None)
+            if bound is not None and not ok(float(value), float(bound)):
+                raise ValueError(f"{model.__name__}.{field} = {value:g} must be {sign} {bound:g}")
+
+
 def apply_design(vehicle: Vehicle, design_si: dict[str, float]) -> Vehicle:
-    """A copy of ``vehicle`` with the design variables (SI values) substituted."""
+    """A copy of ``vehicle`` with the design variables (SI values) substituted, each checked
+    against the schema's bounds of the field it replaces."""
     unknown = set(design_si) - set(DESIGN_FIELDS)
     if unknown:
         raise KeyError(f"unknown design variables {sorted(unknown)}; known: {list(DESIGN_FIELDS)}")
     groups: dict[str, dict[str, float]] = {}
     for name, value in design_si.items():
         group, field = DESIGN_FIELDS[name]
+        if not np.isfinite(float(value)):
+            raise ValueError(f"design variable {name} = {value!r} is not a finite number")
+        _check_constraints(type(getattr(vehicle, group)), field, float(value))
         groups.setdefault(group, {})[field] = float(value)
     update = {g: getattr(vehicle, g).model_copy(update=v) for g, v in groups.items()}
     return vehicle.model_copy(update=update)
+
+
+def schema_defaults(root: type[BaseModel] = Scenario) -> dict[str, object]:
+    """Every default of the scenario schema, ``{"Model.field": default}`` (JSON-able): model
+    hashes cover non-default values only, so a changed default must bump MODEL_VERSION
+    (tests/test_store.py compares this with tests/data/model_defaults.json)."""
+    import json
+    import typing
+
+    out: dict[str, object] = {}
+    seen: set[type] = set()
+
+    def walk(model: type[BaseModel]) -> None:
+        if model in seen:
+            return
+        seen.add(model)
+        for name, f in model.model_fields.items():
+            if not f.is_required() and not f.exclude:
+                d = f.get_default(call_default_factory=True)
+                out[f"{model.__name__}.{name}"] = json.loads(
+                    json.dumps(d.model_dump() if isinstance(d, BaseModel) else d, default=str)
+                )
+            stack = [f.annotation]
+            while stack:
+                a = stack.pop()
+                if isinstance(a, type) and issubclass(a, BaseModel):
+                    walk(a)
+                stack.extend(typing.get_args(a))
+
+    walk(root)
+    return dict(sorted(out.items()))

@@ -21,6 +21,8 @@ from .params import Scenario, apply_design
 # Bump when the model's physics change, or when a parameter's default changes: both invalidate
 # stored results. A new parameter whose default keeps the old behaviour needs no bump: hashes
 # are taken over the non-default values only, so adding it leaves existing hashes unchanged.
+# tests/test_store.py fails when a recorded default (tests/model_defaults.json) changes while
+# this stays the same.
 MODEL_VERSION = "4"
 
 

@@ -63,3 +63,18 @@ def test_every_shipped_experiment_config_validates(quick_path):
     for path in sorted(quick_path.parent.glob("*.yaml")):
         loaded = load(path)
         assert loaded.scenarios, path
+
+
+def test_a_design_cannot_bypass_the_schemas_bounds():
+    from sim.params import apply_design
+
+    from .conftest import scenario
+
+    v = scenario().vehicle
+    assert apply_design(v, {"c1": 2e4}).primary.c1 == 2e4
+    with pytest.raises(ValueError, match=r"Primary.c1 = -1 must be >= 0"):
+        apply_design(v, {"c1": -1.0})
+    with pytest.raises(ValueError, match=r"Secondary.k4 = 0 must be > 0"):
+        apply_design(v, {"k4": 0.0})
+    with pytest.raises(ValueError, match="not a finite number"):
+        apply_design(v, {"alpha": float("nan")})

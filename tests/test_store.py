@@ -58,3 +58,27 @@ def test_model_hash_ignores_defaults_and_sees_every_real_change():
     assert model_hash(scenario("scenario.wind.history.kind=ramp")) == a  # the default, spelled out
     assert model_hash(scenario("scenario.wind.scale=1.1")) != a
     assert model_hash(scenario(), {"c1": 1e4}) != a
+
+
+def test_a_changed_default_cannot_reuse_stale_results():
+    """Model hashes cover the non-default values only, so a schema default that changes without a
+    MODEL_VERSION bump would silently reuse results simulated under the old default. The recorded
+    defaults (tests/model_defaults.json) must match the schema's, or MODEL_VERSION must differ from
+    the recorded one. Refresh the file after bumping (or after adding a field whose default keeps
+    the old behaviour): python -c "import json; from sim.params import schema_defaults;
+    from sim.simulate import MODEL_VERSION; json.dump({'model_version': MODEL_VERSION, 'defaults':
+    schema_defaults()}, open('tests/model_defaults.json', 'w'), indent=1, sort_keys=True)" """
+    import json
+
+    from sim.params import schema_defaults
+    from sim.simulate import MODEL_VERSION
+
+    from .conftest import ROOT
+
+    recorded = json.loads((ROOT / "tests" / "model_defaults.json").read_text())
+    now = schema_defaults()
+    changed = {k: (v, now.get(k, "<removed>")) for k, v in recorded["defaults"].items() if now.get(k, "<removed>") != v}
+    if recorded["model_version"] == MODEL_VERSION:
+        assert not changed, f"defaults changed without a MODEL_VERSION bump: {changed}"
+    new = sorted(set(now) - set(recorded["defaults"]))
+    assert not new, f"new schema fields {new}: record their defaults in tests/model_defaults.json (see docstring)"
