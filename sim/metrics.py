@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.signal import butter, sosfiltfilt
 
-from .contact.law import NumpyOps, wheel_force
+from .contact.law import NumpyOps, wheel_on_rail
 
 METRIC_KEYS = (
     "derailment_coefficient",
@@ -43,38 +43,30 @@ WHEEL_NAMES = [f"wheelset {i + 1} {side}" for i in range(4) for side in ("left",
 
 
 def wheel_forces(built, t: np.ndarray, q: np.ndarray, qd: np.ndarray) -> dict[str, np.ndarray]:
-    """P (vertical) and Q (lateral) of every wheel [N], (8, nt), wheel order ws1 L, ws1 R, …
+    """P (vertical) and Q (lateral) of every wheel [N], (8, nt), wheel order ws1 L, ws1 R, …,
+    from the contact law and kinematics the solver integrated (sim.contact.law.wheel_on_rail).
 
     t: (nt,) [s]; q, qd: (4, nt, 6) wheelset coordinates and velocities (x, y, z, rx, ry, rz).
     """
-    k, table, irr, sc = built.constants, built.table, built.irregularity, built.scenario
-    P = np.zeros((8, t.size))
-    Q = np.zeros((8, t.size))
-    for i in range(4):
-        vals, slopes = irr.at(built.route_x0[i] + sc.speed * t)
-        kappa = built.layout.at(built.route_x0[i] + sc.speed * t)["curvature"]
-        kin = {
-            "xd": qd[i, :, 0],
-            "z": q[i, :, 2] - built.drop,
-            "roll": q[i, :, 3],
-            "yaw": q[i, :, 5],
-            "yd": qd[i, :, 1],
-            "zd": qd[i, :, 2],
-            "rolld": qd[i, :, 3],
-            "yawd": qd[i, :, 5],
-        }
+    k, irr, sc = built.constants, built.irregularity, built.scenario
+    lookup = built.table.lookup_np()
+    n = q.shape[0]
+    P = np.zeros((2 * n, t.size))
+    Q = np.zeros((2 * n, t.size))
+    for i in range(n):
+        x = built.route_x0[i] + sc.speed * t
+        vals, slopes = irr.at(x)
+        kappa = built.layout.at(x)["curvature"]
+        qi, vi = [q[i, :, j] for j in range(6)], [qd[i, :, j] for j in range(6)]
         for si, sigma in enumerate((1.0, -1.0)):
-            s = sigma * (q[i, :, 1] - vals[si])
-            g = table.interp(s)
-            geo = {
-                "rise": g["rise"],
-                "sin_delta": np.sin(g["contact_angle"]),
-                "cos_delta": np.cos(g["contact_angle"]),
-                "dr": g["radius_change"],
-                "e": g["lateral_offset"],
+            rail = {
+                "y": vals[si],
+                "z": vals[2 + si],
+                "yd": sc.speed * slopes[si],
+                "zd": sc.speed * slopes[2 + si],
+                "kappa": kappa,
             }
-            rail = {"z": vals[2 + si], "zd": sc.speed * slopes[2 + si], "yd": sc.speed * slopes[si], "kappa": kappa}
-            f = wheel_force(NumpyOps, sigma, k, kin, geo, rail)
+            f = wheel_on_rail(NumpyOps, sigma, k, built.drop, qi, vi, rail, lookup)
             P[2 * i + si] = f["Fz"]
             Q[2 * i + si] = f["Fy"]
     return {"P": P, "Q": Q}

@@ -87,6 +87,32 @@ def wheel_force(ops, sigma: float, k: ContactConstants, kin: dict, geo: dict, ra
     }
 
 
+def wheel_on_rail(ops, sigma: float, k: ContactConstants, drop: float, q, v, rail: dict, lookup):
+    """One wheel of a wheelset on its rail: the kinematics the solver, its Jacobian and the
+    post-processing all use. ``q``, ``v``: the wheelset's six coordinates and velocities (x, y, z,
+    roll, pitch, yaw; track frame; z from the reference at rest, which lies ``drop`` [m] below
+    nominal); ``rail``: y, z, yd, zd [m, m/s] of this rail's irregularity and kappa [1/m];
+    ``lookup(s)``: the contact geometry (rise, sin_delta, cos_delta, dr, e) at shift ``s``
+    towards the wheel's own flange. Returns :func:`wheel_force`'s dict."""
+    kin = {"xd": v[0], "z": q[2] - drop, "roll": q[3], "yaw": q[5], "yd": v[1], "zd": v[2], "rolld": v[3], "yawd": v[5]}
+    return wheel_force(ops, sigma, k, kin, lookup(sigma * (q[1] - rail["y"])), rail)
+
+
+def wheelset_generalised(ops, left: dict, right: dict, roll):
+    """Generalised forces of both wheels on the wheelset's six Tait–Bryan (Rxyz) coordinates:
+    forces summed, moments mapped by G^T (pitch ≈ 0)."""
+    my, mz = left["My"] + right["My"], left["Mz"] + right["Mz"]
+    cr, sr = ops.cos(roll), ops.sin(roll)
+    return (
+        left["Fx"] + right["Fx"],
+        left["Fy"] + right["Fy"],
+        left["Fz"] + right["Fz"],
+        left["Mx"] + right["Mx"],
+        cr * my + sr * mz,
+        -sr * my + cr * mz,
+    )
+
+
 class MathOps:
     """Scalar back end (Python floats) for :func:`wheel_force`: the solver's user function."""
 
@@ -95,6 +121,8 @@ class MathOps:
     maximum = staticmethod(max)
     minimum = staticmethod(min)
     sqrt = staticmethod(_math.sqrt)
+    sin = staticmethod(_math.sin)
+    cos = staticmethod(_math.cos)
 
 
 class NumpyOps:
@@ -105,3 +133,5 @@ class NumpyOps:
     maximum = staticmethod(_np.maximum)
     minimum = staticmethod(_np.minimum)
     sqrt = staticmethod(_np.sqrt)
+    sin = staticmethod(_np.sin)
+    cos = staticmethod(_np.cos)

@@ -1,0 +1,84 @@
+"""The rules that end a run early, checked before every step on the last converged state.
+
+* ``diverged``: a wheelset coordinate is not finite;
+* ``flange_climb``: a wheelset shifted beyond ``max_lateral_shift`` towards a flange;
+* ``wheel_lift``: a wheel more than ``max_wheel_lift`` (default the flange height) above its rail;
+* ``unloaded`` (only with ``stop_at_full_unloading``): both wheels on one side of a bogie off
+  their rails for as long as the metrics' post-processing window
+  (:func:`sim.metrics.full_unloading_window`), so the post-processed unloading reads complete.
+
+The state is compared with the rails at the state's own time (the start of the step), not the
+time the step ends at.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..contact.geometry import ContactTable
+from ..metrics import full_unloading_window
+
+
+class StopRules:
+    def __init__(self, sc, table: ContactTable, drop: float, n_wheelsets: int):
+        s = sc.solver
+        self.s_lim = s.max_lateral_shift
+        self.lift_lim = s.max_wheel_lift or table.flange_height
+        self.stop_unloaded = s.stop_at_full_unloading
+        self.hold = full_unloading_window(sc.postprocess, s.output_rate, sc.speed, s.end_time)
+        self.skip = sc.postprocess.skip_time_s  # the metrics ignore what happens before
+        self.table, self.drop = table, drop
+        self.half = table.half_contact_span
+        self.n_bogies = n_wheelsets // 2
+        self.unloaded_since = np.full((2, self.n_bogies), np.nan)  # (side L/R, bogie): start [s]
+
+    def bogie_name(self, j: int) -> str:
+        return ("front", "rear")[j] if self.n_bogies == 2 else f"{j + 1}."
+
+    def check(self, t_state: float, qs: np.ndarray, rails: np.ndarray) -> tuple[str, str] | None:
+        """(status, reason) to stop with, or None; ``qs`` (n, 6) wheelset coordinates at
+        ``t_state`` [s], ``rails`` (4, n) the rails' left y, right y, left z, right z there [m]."""
+        if not np.all(np.isfinite(qs)):
+            return "diverged", f"non-finite wheelset state at t = {t_state:.3f} s"
+        y = qs[:, 1]
+        s = np.stack([y - rails[0], -(y - rails[1])])  # (2, n) shift towards own flange
+        if np.any(s > self.s_lim):
+            iw = int(np.argmax(s.max(axis=0)))
+            return (
+                "flange_climb",
+                f"wheelset {iw + 1} shifted {s.max() * 1e3:.1f} mm "
+                f"towards its flange at t = {t_state:.3f} s (limit {self.s_lim * 1e3:.1f} mm)",
+            )
+        # vertical gap of every wheel above its rail (rigid-contact height at the current shift);
+        # gap > 0 is exactly the contact law's zero normal force
+        for si, sigma in enumerate((1.0, -1.0)):
+            z_w = qs[:, 2] - self.drop + sigma * self.half * qs[:, 3]
+            gap = z_w - rails[2 + si] - np.interp(s[si], self.table.shift, self.table.rise)
+            if self.stop_unloaded and t_state >= self.skip:
+                stop = self._unloading(si, gap, t_state)
+                if stop:
+                    return stop
+            if np.any(gap > self.lift_lim):
+                iw = int(np.argmax(gap))
+                return (
+                    "wheel_lift",
+                    f"wheelset {iw + 1} {'left' if si == 0 else 'right'} wheel {gap[iw] * 1e3:.1f} mm off its rail "
+                    f"at t = {t_state:.3f} s (limit {self.lift_lim * 1e3:.1f} mm, the flange height)",
+                )
+        return None
+
+    def _unloading(self, si: int, gap: np.ndarray, t_state: float) -> tuple[str, str] | None:
+        for j in range(self.n_bogies):
+            if not (gap[2 * j] > 0.0 and gap[2 * j + 1] > 0.0):
+                self.unloaded_since[si, j] = np.nan
+                continue
+            if np.isnan(self.unloaded_since[si, j]):
+                self.unloaded_since[si, j] = t_state
+            if t_state - self.unloaded_since[si, j] >= self.hold:
+                return (
+                    "unloaded",
+                    f"both {'left' if si == 0 else 'right'} wheels of the {self.bogie_name(j)} bogie off their rails "
+                    f"from t = {self.unloaded_since[si, j]:.3f} s to {t_state:.3f} s (unloading complete for "
+                    f"{self.hold * 1e3:.0f} ms, the metrics' post-processing window)",
+                )
+        return None
