@@ -13,7 +13,7 @@ from typing import Annotated
 import typer
 from rich.console import Console
 
-from .errors import CrosswindError
+from .errors import ConfigError, is_domain_error
 
 app = typer.Typer(
     rich_markup_mode=None,
@@ -21,7 +21,7 @@ app = typer.Typer(
     no_args_is_help=True,
     help="Choose bogie suspension parameters that keep a high-speed train safe in crosswind.",
 )
-err = Console(stderr=True)
+err = Console(stderr=True, soft_wrap=True)
 
 ConfigArg = Annotated[Path, typer.Argument(help="experiment config YAML, e.g. configs/quick.yaml")]
 RunDir = Annotated[Path, typer.Option("--run-dir", "-r", help="run directory (created if missing)")]
@@ -32,16 +32,6 @@ Scheduler = Annotated[
     str | None,
     typer.Option("--scheduler", help="Dask scheduler address tcp://host:port, or 'local-dask' for a LocalCluster"),
 ]
-
-
-def _fail(exc: BaseException) -> None:
-    if isinstance(exc, CrosswindError):
-        err.print(f"[red]error:[/red] {exc}", highlight=False)
-        raise typer.Exit(exc.exit_code)
-    if isinstance(exc, ValueError | KeyError | FileNotFoundError):
-        err.print(f"[red]error:[/red] {exc}", highlight=False)
-        raise typer.Exit(2)
-    raise exc
 
 
 def _load(config: Path, sets: list[str] | None):
@@ -67,13 +57,10 @@ def simulate(
     plot: Annotated[bool, typer.Option(help="plot P and Q of wheelset 2 (PNG, with --save-history)")] = False,
 ):
     """Simulate one design with the vehicle model and print its five safety metrics."""
-    try:
-        from .single import run_single
+    from .single import run_single
 
-        loaded = _load(config, sets)
-        result = run_single(loaded, design, save_history=save_history, plot=plot)
-    except Exception as exc:  # noqa: BLE001
-        _fail(exc)
+    loaded = _load(config, sets)
+    result = run_single(loaded, design, save_history=save_history, plot=plot)
     _emit(result, as_json, _print_single)
     raise typer.Exit(0 if result["status"] == "ok" else 1)
 
@@ -108,12 +95,9 @@ def sample(
     from .progress import BatchProgress
     from .stages import make_executor, open_study, stage_sample
 
-    try:
-        study = open_study(_load(config, sets), run_dir)
-        ex = make_executor(study, workers, scheduler)
-        result = stage_sample(study, ex, n=n, progress=BatchProgress("simulating samples"))
-    except Exception as exc:  # noqa: BLE001
-        _fail(exc)
+    study = open_study(_load(config, sets), run_dir)
+    ex = make_executor(study, workers, scheduler)
+    result = stage_sample(study, ex, n=n, progress=BatchProgress("simulating samples"))
     _emit(
         result,
         as_json,
@@ -134,10 +118,7 @@ def train(
     """Train the surrogate on every successful simulation; report cross-validated quality."""
     from .stages import open_study, stage_train
 
-    try:
-        result = stage_train(open_study(_load(config, sets), run_dir), cycle)
-    except Exception as exc:  # noqa: BLE001
-        _fail(exc)
+    result = stage_train(open_study(_load(config, sets), run_dir), cycle)
     _emit(result, as_json, lambda r: err.print(json.dumps(r["quality"], indent=1)))
 
 
@@ -153,15 +134,12 @@ def optimise(
     """The loop: NSGA-III on the surrogate, re-simulation, 35 % criterion, chosen design."""
     from .stages import make_executor, open_study, stage_optimise
 
-    try:
-        study = open_study(_load(config, sets), run_dir)
-        result = stage_optimise(
-            study,
-            make_executor(study, workers, scheduler),
-            log=(lambda m: None) if as_json else (lambda m: err.print(m)),
-        )
-    except Exception as exc:  # noqa: BLE001
-        _fail(exc)
+    study = open_study(_load(config, sets), run_dir)
+    result = stage_optimise(
+        study,
+        make_executor(study, workers, scheduler),
+        log=(lambda m: None) if as_json else (lambda m: err.print(m)),
+    )
     _emit(result, as_json, lambda r: err.print(f"converged: {r['converged']} ({r['reason']})"))
 
 
@@ -171,10 +149,7 @@ def report(config: ConfigArg, run_dir: RunDir, sets: SetOpt = None):
     from .report import build_report
     from .stages import open_study
 
-    try:
-        path = build_report(open_study(_load(config, sets), run_dir, writer=False))
-    except Exception as exc:  # noqa: BLE001
-        _fail(exc)
+    path = build_report(open_study(_load(config, sets), run_dir, writer=False))
     err.print(f"report written to {path}")
 
 
@@ -185,16 +160,13 @@ def run(config: ConfigArg, run_dir: RunDir, sets: SetOpt = None, workers: Worker
     from .report import build_report
     from .stages import make_executor, open_study, stage_optimise, stage_sample
 
-    try:
-        study = open_study(_load(config, sets), run_dir)
-        ex = make_executor(study, workers, scheduler)
-        s = stage_sample(study, ex, progress=BatchProgress("simulating samples"))
-        err.print(f"sampling: {s['ok']} of {s['planned']} ok")
-        o = stage_optimise(study, ex, log=lambda m: err.print(m))
-        err.print(f"optimisation: converged {o['converged']} ({o['reason']})")
-        path = build_report(study)
-    except Exception as exc:  # noqa: BLE001
-        _fail(exc)
+    study = open_study(_load(config, sets), run_dir)
+    ex = make_executor(study, workers, scheduler)
+    s = stage_sample(study, ex, progress=BatchProgress("simulating samples"))
+    err.print(f"sampling: {s['ok']} of {s['planned']} ok")
+    o = stage_optimise(study, ex, log=lambda m: err.print(m))
+    err.print(f"optimisation: converged {o['converged']} ({o['reason']})")
+    path = build_report(study)
     err.print(f"report: {path}")
 
 
@@ -203,10 +175,7 @@ def status(run_dir: Annotated[Path, typer.Argument(help="run directory")], as_js
     """Where a run stands: simulations, cycles, convergence, chosen design."""
     from .stages import status as run_status
 
-    try:
-        result = run_status(run_dir)
-    except Exception as exc:  # noqa: BLE001
-        _fail(exc)
+    result = run_status(run_dir)
     _emit(result, as_json, lambda r: err.print(json.dumps(r, indent=1, default=float)))
 
 
@@ -222,12 +191,9 @@ def export(
     if fmt not in ("csv", "parquet"):
         err.print(f"[red]error:[/red] --format {fmt!r}: use csv or parquet")
         raise typer.Exit(2)
-    try:
-        store = RunStore(run_dir, writer=False, create=False)
-        df = store.dataframe()
-        store.close()
-    except Exception as exc:  # noqa: BLE001
-        _fail(exc)
+    store = RunStore(run_dir, writer=False, create=False)
+    df = store.dataframe()
+    store.close()
     out = out or Path(run_dir) / f"simulations.{fmt}"
     df.to_csv(out, index=False) if fmt == "csv" else df.to_parquet(out, index=False)
     err.print(f"{len(df)} simulations written to {out}")
@@ -244,10 +210,7 @@ def modes(
     as_json: JsonOpt = False,
 ):
     """Natural frequencies, damping ratios and names of the vehicle's modes (benchmark design)."""
-    try:
-        modes_command(config, sets, max_hz, as_json)
-    except Exception as exc:  # noqa: BLE001
-        _fail(exc)
+    modes_command(config, sets, max_hz, as_json)
 
 
 CriterionOpt = Annotated[
@@ -283,23 +246,20 @@ def safe_speed_cmd(
 ):
     """Highest train speed that keeps the criterion at a natural wind speed (and curve radius),
     by a parallel bracketing search on simulations."""
-    try:
-        from .speedlimit import run_safe_speed
+    from .speedlimit import run_safe_speed
 
-        result = run_safe_speed(
-            _load(config, sets),
-            wind_speed_ms=wind_speed,
-            radius_m=radius,
-            metric=criterion,
-            limit=limit,
-            speed_range_kmh=(speed_min, speed_max),
-            tolerance_kmh=tolerance,
-            design=design,
-            workers=workers,
-            scheduler=scheduler,
-        )
-    except Exception as exc:  # noqa: BLE001
-        _fail(exc)
+    result = run_safe_speed(
+        _load(config, sets),
+        wind_speed_ms=wind_speed,
+        radius_m=radius,
+        metric=criterion,
+        limit=limit,
+        speed_range_kmh=(speed_min, speed_max),
+        tolerance_kmh=tolerance,
+        design=design,
+        workers=workers,
+        scheduler=scheduler,
+    )
     _emit(result, as_json, _print_safe_speed)
 
 
@@ -337,28 +297,25 @@ def cwc(
 ):
     """Characteristic wind curve (EN 14067-6 style): the critical natural wind speed at each
     train speed, with a plot."""
-    try:
-        from .speedlimit import run_cwc
+    from .speedlimit import run_cwc
 
-        try:
-            v = [float(x) for x in speeds.split(",") if x.strip()]
-        except ValueError:
-            raise ValueError(f"--speeds: {speeds!r} is not a comma-separated list of km/h values") from None
-        result = run_cwc(
-            _load(config, sets),
-            train_speeds_kmh=v,
-            radius_m=radius,
-            metric=criterion,
-            limit=limit,
-            wind_range_ms=(wind_min, wind_max),
-            tolerance_ms=tolerance,
-            out_dir=out,
-            design=design,
-            workers=workers,
-            scheduler=scheduler,
-        )
-    except Exception as exc:  # noqa: BLE001
-        _fail(exc)
+    try:
+        v = [float(x) for x in speeds.split(",") if x.strip()]
+    except ValueError:
+        raise ConfigError(f"--speeds: {speeds!r} is not a comma-separated list of km/h values") from None
+    result = run_cwc(
+        _load(config, sets),
+        train_speeds_kmh=v,
+        radius_m=radius,
+        metric=criterion,
+        limit=limit,
+        wind_range_ms=(wind_min, wind_max),
+        tolerance_ms=tolerance,
+        out_dir=out,
+        design=design,
+        workers=workers,
+        scheduler=scheduler,
+    )
     _emit(result, as_json, _print_cwc)
 
 
@@ -373,8 +330,15 @@ app.add_typer(analytic_app, name="analytic")
 
 
 def main() -> None:
+    """Entry point: a domain error prints its message and exits 2 (bad input); anything else is a
+    failure of the tool and exits 1 with its traceback."""
     try:
         app()
     except KeyboardInterrupt:
         err.print("interrupted: finished simulations are stored; run the same command to resume")
         sys.exit(130)
+    except Exception as exc:  # noqa: BLE001
+        if not is_domain_error(exc):
+            raise
+        err.print(f"[red]error:[/red] {exc}", highlight=False)
+        sys.exit(getattr(exc, "exit_code", 2))

@@ -24,7 +24,7 @@ from surrogate.model import Settings, Surrogate
 from surrogate.quality import cross_validate
 
 from .config import Loaded
-from .errors import StoreError
+from .errors import StageError, StoreError
 from .provenance import versions
 from .robust import simulate_robust, verify
 from .store import RunStore
@@ -189,7 +189,7 @@ def stage_train(study: Study, cycle: int | None = None) -> dict:
     """Train the surrogate on every successful simulation and report its CV quality."""
     X, Y = training_data(study)
     if len(X) < 4:
-        raise ValueError(f"only {len(X)} successful simulations in the store; run 'crosswind sample' first")
+        raise StageError(f"only {len(X)} successful simulations in the store; run 'crosswind sample' first")
     cycle = cycle if cycle is not None else len(study.store.cycles())
     model = make_surrogate(study).fit(X, Y)
     path = study.store.subdir("models") / f"surrogate_cycle{cycle:03d}.pt"
@@ -305,7 +305,7 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
     t0 = time.perf_counter()
     X, _ = training_data(study)
     if len(X) < 4:
-        raise ValueError(f"only {len(X)} successful simulations in the store; run 'crosswind sample' first")
+        raise StageError(f"only {len(X)} successful simulations in the store; run 'crosswind sample' first")
 
     def evaluator(Xk, *, origin, cycle):
         return metric_array(study.store.by_ids(simulate_designs(study, Xk, origin, cycle, executor)))

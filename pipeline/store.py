@@ -112,12 +112,17 @@ class RunStore:
         db = self.root / "store.sqlite"
         if not db.exists() and not create:
             raise StoreError(f"{self.root} is not a crosswind run directory (no store.sqlite)")
-        self.db = sqlite3.connect(db, timeout=30.0, isolation_level=None)
-        self.db.row_factory = sqlite3.Row
-        self.db.execute("PRAGMA journal_mode=WAL")
-        self.db.execute("PRAGMA synchronous=NORMAL")
-        if writer or create:
-            self.db.executescript(SCHEMA)
+        try:
+            self.db = sqlite3.connect(db, timeout=30.0, isolation_level=None)
+            self.db.row_factory = sqlite3.Row
+            self.db.execute("PRAGMA journal_mode=WAL")
+            self.db.execute("PRAGMA synchronous=NORMAL")
+            if writer or create:
+                self.db.executescript(SCHEMA)
+            self.db.execute("SELECT COUNT(*) FROM simulations").fetchone()
+        except sqlite3.DatabaseError as exc:
+            self.close_lock()
+            raise StoreError(f"{db} is not a crosswind run store ({exc}); use another --run-dir") from None
 
     # --- locking
     def _take_lock(self) -> None:
@@ -142,6 +147,10 @@ class RunStore:
 
     def close(self) -> None:
         self.db.close()
+        self.close_lock()
+
+    def close_lock(self) -> None:
+        """Release the write lock (if held)."""
         if self._lock_fd is not None:
             fcntl.flock(self._lock_fd, fcntl.LOCK_UN)
             os.close(self._lock_fd)

@@ -8,6 +8,7 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
 from typer.testing import CliRunner
 
 from pipeline.cli import app
@@ -187,3 +188,35 @@ def test_run_end_to_end_status_report_and_resume(tmp_path):
     assert json.loads(cli("status", str(run), "--json").stdout)["simulations"] == n  # nothing simulated twice
     exp = cli("export", str(run), "--format", "csv")
     assert exp.returncode == 0 and Path(run / "simulations.csv").exists()
+
+
+def test_a_corrupt_store_is_one_line_naming_the_file(tmp_path):
+    (tmp_path / "store.sqlite").write_text("not a database")
+    res = cli("status", str(tmp_path))
+    assert res.returncode == 2
+    lines = [ln for ln in res.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and str(tmp_path / "store.sqlite") in lines[0] and "not a crosswind run store" in lines[0]
+
+
+def test_only_domain_errors_exit_2_anything_else_is_a_failure_with_its_traceback(monkeypatch):
+    import sys
+
+    import pipeline.cli as cli_mod
+    import pipeline.stages as stages
+    from sampling.safespeed import SearchError
+
+    def boom(run_dir):
+        raise ValueError("operands could not be broadcast together")  # a bug, not bad input
+
+    monkeypatch.setattr(stages, "status", boom)
+    monkeypatch.setattr(sys, "argv", ["crosswind", "status", "somewhere"])
+    with pytest.raises(ValueError, match="broadcast"):
+        cli_mod.main()
+
+    def refused(run_dir):
+        raise SearchError("speed range must satisfy 0 < min < max")
+
+    monkeypatch.setattr(stages, "status", refused)
+    with pytest.raises(SystemExit) as exit_:
+        cli_mod.main()
+    assert exit_.value.code == 2
