@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.signal import butter, sosfiltfilt
 
-from .contact.law import NumpyOps, wheel_on_rail
+from .contact.law import wheel_forces_series
 
 METRIC_KEYS = (
     "derailment_coefficient",
@@ -48,27 +48,21 @@ def wheel_forces(built, t: np.ndarray, q: np.ndarray, qd: np.ndarray) -> dict[st
 
     t: (nt,) [s]; q, qd: (4, nt, 6) wheelset coordinates and velocities (x, y, z, rx, ry, rz).
     """
-    k, irr, sc = built.constants, built.irregularity, built.scenario
-    lookup = built.table.lookup_np()
+    sc = built.scenario
     n = q.shape[0]
-    P = np.zeros((2 * n, t.size))
-    Q = np.zeros((2 * n, t.size))
+    now = np.zeros((n, 4, t.size))
+    rate = np.zeros((n, 4, t.size))
+    curv = np.zeros((n, t.size))
     for i in range(n):
         x = built.route_x0[i] + sc.speed * t
-        vals, slopes = irr.at(x)
-        kappa = built.layout.at(x)["curvature"]
-        qi, vi = [q[i, :, j] for j in range(6)], [qd[i, :, j] for j in range(6)]
-        for si, sigma in enumerate((1.0, -1.0)):
-            rail = {
-                "y": vals[si],
-                "z": vals[2 + si],
-                "yd": sc.speed * slopes[si],
-                "zd": sc.speed * slopes[2 + si],
-                "kappa": kappa,
-            }
-            f = wheel_on_rail(NumpyOps, sigma, k, built.drop, qi, vi, rail, lookup)
-            P[2 * i + si] = f["Fz"]
-            Q[2 * i + si] = f["Fy"]
+        now[i], slopes = built.irregularity.at(x)
+        rate[i] = sc.speed * slopes
+        curv[i] = built.layout.at(x)["curvature"]
+    shift0, inv_ds, cols = built.table.grid()
+    P, Q = wheel_forces_series(
+        np.ascontiguousarray(q), np.ascontiguousarray(qd), now, rate, curv, built.constants.vector(), built.drop,
+        shift0, inv_ds, cols,
+    )  # fmt: skip
     return {"P": P, "Q": Q}
 
 

@@ -7,7 +7,7 @@ import pytest
 
 from sim.contact.geometry import tabulate
 from sim.contact.hertz import hertz_contact, kalker_coefficients
-from sim.contact.law import ContactConstants, MathOps, NumpyOps, wheel_force
+from sim.contact.law import ContactConstants, wheel_force
 from sim.contact.profiles import load_profile
 
 from .conftest import CONFIGS
@@ -94,34 +94,36 @@ RAIL = {"z": 0.0, "zd": 0.0, "yd": 0.0}
 
 def test_hertz_normal_force_and_lift_off():
     k = _constants()
-    f = wheel_force(MathOps, 1.0, k, _kin(), GEO, RAIL)
+    f = wheel_force(1.0, k, _kin(), GEO, RAIL)
     assert f["N"] == pytest.approx(9.1e10 * 8e-5**1.5, rel=1e-9)
-    lifted = wheel_force(MathOps, 1.0, k, _kin(z=1e-3), GEO, RAIL)
+    lifted = wheel_force(1.0, k, _kin(z=1e-3), GEO, RAIL)
     assert lifted["N"] == 0.0 and lifted["Fy"] == 0.0 and lifted["Fz"] == 0.0
 
 
 def test_creep_force_linear_then_saturates_at_mu_n():
     k = _constants()
-    small = wheel_force(MathOps, 1.0, k, _kin(yaw=1e-6), GEO, RAIL)
-    smaller = wheel_force(MathOps, 1.0, k, _kin(yaw=0.5e-6), GEO, RAIL)
+    small = wheel_force(1.0, k, _kin(yaw=1e-6), GEO, RAIL)
+    smaller = wheel_force(1.0, k, _kin(yaw=0.5e-6), GEO, RAIL)
     assert small["Fy"] == pytest.approx(2 * smaller["Fy"], rel=1e-3)  # Kalker linear range
-    big = wheel_force(MathOps, 1.0, k, _kin(yaw=0.05), GEO, RAIL)
+    big = wheel_force(1.0, k, _kin(yaw=0.05), GEO, RAIL)
     n = big["N"]
     assert math.hypot(big["Fx"], big["Fy"]) == pytest.approx(k.friction * n, rel=1e-6)
 
 
-def test_numpy_and_scalar_back_ends_agree():
-    k = _constants()
-    kin = _kin(yaw=2e-4, yd=0.01, yawd=0.003, roll=1e-4)
-    geo = {"rise": 9e-5, "sin_delta": 0.05, "cos_delta": math.sqrt(1 - 0.05**2), "dr": 5e-4, "e": -0.004}
-    a = wheel_force(MathOps, -1.0, k, kin, geo, RAIL)
-    b = wheel_force(
-        NumpyOps,
-        -1.0,
-        k,
-        {kk: np.array([v]) for kk, v in kin.items()},
-        {kk: np.array([v]) for kk, v in geo.items()},
-        RAIL,
-    )
-    for key in a:
-        assert float(b[key][0]) == pytest.approx(a[key], rel=1e-12, abs=1e-9)
+def test_the_solver_and_the_metrics_read_the_same_forces():
+    """One kernel: the vertical force the solver's contact element applies to each wheelset equals
+    the sum of the two wheels' P the post-processing reads, at an arbitrary state off rest."""
+    from sim.metrics import wheel_forces
+    from sim.model import build
+
+    from .conftest import scenario
+
+    b = build(scenario("scenario.solver.end_time=0.1 s"))
+    uf = next(f for f in b.keep_alive if getattr(f, "__name__", "") == "uf")
+    rng = np.random.default_rng(3)
+    q = rng.normal(0.0, [1e-3, 2e-3, 2e-5, 1e-4, 0.0, 1e-3], (4, 6))
+    v = rng.normal(0.0, [1e-2, 2e-2, 1e-3, 1e-3, 0.0, 1e-2], (4, 6))
+    gen = np.asarray(uf(None, 0.0, 0, q.ravel(), v.ravel())).reshape(4, 6)
+    f = wheel_forces(b, np.zeros(1), q[:, None, :], v[:, None, :])
+    np.testing.assert_allclose(gen[:, 2], f["P"][0::2, 0] + f["P"][1::2, 0], rtol=1e-12)
+    np.testing.assert_allclose(gen[:, 1], f["Q"][0::2, 0] + f["Q"][1::2, 0], rtol=1e-12, atol=1e-9)

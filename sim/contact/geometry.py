@@ -45,34 +45,14 @@ class ContactTable:
             for name in ("rise", "contact_angle", "radius_change", "lateral_offset")
         }
 
-    def lookup_np(self):
-        """``lookup(s)`` for :func:`sim.contact.law.wheel_on_rail` on numpy arrays of shift [m]:
-        linear interpolation of rise, sin and cos of the contact angle, radius change and contact
-        offset, clamped at the table's ends."""
-        cols = self._columns()
-
-        def lookup(s):
-            return {name: np.interp(s, self.shift, col) for name, col in cols.items()}
-
-        return lookup
-
-    def lookup_scalar(self):
-        """The same interpolation for one float shift (the solver's force function): the uniform
-        grid's index computed directly, no array call."""
-        s0 = float(self.shift[0])
-        inv_ds = 1.0 / float(self.shift[1] - self.shift[0])
-        nmax = len(self.shift) - 2
-        cols = [(name, col.tolist()) for name, col in self._columns().items()]
-
-        def lookup(s):
-            u = (s - s0) * inv_ds
-            j = int(u)
-            j = 0 if j < 0 else (nmax if j > nmax else j)
-            w = u - j
-            w = 0.0 if w < 0.0 else (1.0 if w > 1.0 else w)
-            return {name: c[j] + w * (c[j + 1] - c[j]) for name, c in cols}
-
-        return lookup
+    def grid(self) -> tuple[float, float, np.ndarray]:
+        """(first shift [m], 1 / grid step [1/m], columns (5, m): rise, sin and cos of the contact
+        angle, radius change, contact offset) for :func:`sim.contact.law.lookup`; the shifts are a
+        uniform grid."""
+        ds = np.diff(self.shift)
+        if not np.allclose(ds, ds[0], rtol=1e-9, atol=0.0):
+            raise ValueError("contact table: lateral shifts must be a uniform grid")
+        return float(self.shift[0]), 1.0 / float(ds[0]), np.ascontiguousarray(np.stack(list(self._columns().values())))
 
     def _columns(self) -> dict[str, np.ndarray]:
         return {

@@ -1,10 +1,10 @@
-"""The wheel–rail contact law of one wheel, written once for two back ends.
+"""The wheel–rail contact law of one wheel and its kinematics, written once and compiled.
 
-The same function runs on Python floats (the solver's force function) and on numpy arrays
-(its Jacobian, post-processing, tests), so the forces the solver integrates and the P/Q the
-metrics read are one formula. Track frame: x forward, y left, z up; ``sigma`` = +1
-for the left wheel, -1 for the right. Forces are those of the rail on the wheel [N];
-moments [N·m] are about the wheelset centre.
+One scalar kernel (:func:`wheel_kernel`, compiled with numba) is the formula; the solver's force
+function, its Jacobian and the post-processing's wheel forces all loop over it, so the forces the
+solver integrates and the P/Q the metrics read are the same arithmetic. Track frame: x forward,
+y left, z up; ``sigma`` = +1 for the left wheel, -1 for the right. Forces are those of the rail
+on the wheel [N]; moments [N·m] are about the wheelset centre.
 
 Normal: Hertz N = C_H·δn^1.5 + damping, never negative (the wheel may lift off).
 Tangential: Kalker's linear theory with creep coefficients scaled by the contact area
@@ -14,16 +14,24 @@ Creepages (track-following frame, wheel spin fixed at V/r0):
 ξx = (ẋ − σ b ψ̇ − V Δr/r0)/V − σ b κ, ξy = (ẏ − ẏ_rail + r φ̇ − Vψ)/(V cos δ),
 φ = (ψ̇ cos δ − σ V sin δ/r0)/V + κ cos δ; κ [1/m] is the track curvature (positive to the
 left): on a curve the frame turns at Vκ, so the outer wheel travels farther than the inner.
+
+Contact geometry comes from a table over lateral shift on a uniform grid (rise, sin and cos of
+the contact angle, rolling-radius change, contact offset), read by linear interpolation clamped
+at the ends (:func:`lookup`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import astuple, dataclass
+
+import numpy as np
+from numba import njit
 
 
 @dataclass(frozen=True)
 class ContactConstants:
-    """Constants of the law, all SI."""
+    """Constants of the law, all SI (the order is the kernel's constants vector)."""
 
     speed: float  # V [m/s]
     wheel_radius: float  # r0 [m]
@@ -38,100 +46,185 @@ class ContactConstants:
     c22: float
     c23: float
 
+    def vector(self) -> np.ndarray:
+        return np.array(astuple(self), dtype=float)
 
-def wheel_force(ops, sigma: float, k: ContactConstants, kin: dict, geo: dict, rail: dict):
-    """Force and moment on the wheelset from one wheel.
 
-    kin: xd, z, roll, yaw, yd, zd, rolld, yawd (wheelset, track frame, SI).
-    geo: rise [m], sin_delta, cos_delta [-], dr [m], e [m] at the current shift.
-    rail: z [m], zd [m/s], yd [m/s] of this rail's irregularity; optional kappa [1/m], the
-    track curvature at the wheelset.
-    Returns dict Fx, Fy, Fz, Mx, My, Mz, N (same type as the inputs).
-    """
-    V = k.speed
-    b = k.half_span + geo["e"]
-    sin_d = geo["sin_delta"]
-    cos_d = geo["cos_delta"]
-    z_w = kin["z"] + sigma * k.half_span * kin["roll"]
-    zd_w = kin["zd"] + sigma * k.half_span * kin["rolld"]
-    dn = (geo["rise"] + rail["z"] - z_w) * cos_d
-    dnp = ops.maximum(dn, 0.0)
-    fade = ops.minimum(dnp * (1.0 / k.damping_depth), 1.0)
-    n = ops.maximum(k.c_hertz * dnp * ops.sqrt(dnp) - k.damping * fade * (zd_w - rail["zd"]) * cos_d, 0.0)
-    r = k.wheel_radius + geo["dr"]
-    kappa = rail.get("kappa", 0.0)
-    xi_x = (kin["xd"] - sigma * b * kin["yawd"] - V * geo["dr"] / k.wheel_radius) / V - sigma * b * kappa
-    xi_y = (kin["yd"] - rail["yd"] + r * kin["rolld"] - V * kin["yaw"]) / (V * cos_d)
-    spin = (kin["yawd"] * cos_d - sigma * V * sin_d / k.wheel_radius) / V + kappa * cos_d
-    ab = k.ab_per_delta * dnp
-    gab = k.shear_modulus * ab
-    f_lon = -gab * k.c11 * xi_x
-    f_lat = -gab * k.c22 * xi_y - gab * ops.sqrt(ab) * k.c23 * spin
-    f_lin = ops.sqrt(f_lon * f_lon + f_lat * f_lat + 1e-6)
-    mu_n = k.friction * n
+@njit(cache=True)
+def wheel_kernel(sigma, c, z, roll, yaw, xd, yd, zd, rolld, yawd, rise, sin_d, cos_d, dr, e, rz, rzd, ryd, kappa):
+    """Force and moment on the wheelset from one wheel: (Fx, Fy, Fz, Mx, My, Mz, N).
+
+    ``c``: :meth:`ContactConstants.vector`; wheelset z (from nominal), roll, yaw and the rates
+    xd, yd, zd, rolld, yawd (track frame, SI); geometry at the current shift; this rail's
+    irregularity rz, its rates rzd, ryd and the track curvature kappa [1/m]."""
+    V, r0, half, c_hertz, damping, depth, mu, G, ab_per_delta, c11, c22, c23 = (
+        c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10], c[11],
+    )  # fmt: skip
+    b = half + e
+    z_w = z + sigma * half * roll
+    zd_w = zd + sigma * half * rolld
+    dn = (rise + rz - z_w) * cos_d
+    dnp = dn if dn > 0.0 else 0.0
+    fade = dnp / depth
+    if fade > 1.0:
+        fade = 1.0
+    n = c_hertz * dnp * math.sqrt(dnp) - damping * fade * (zd_w - rzd) * cos_d
+    if n < 0.0:
+        n = 0.0
+    r = r0 + dr
+    xi_x = (xd - sigma * b * yawd - V * dr / r0) / V - sigma * b * kappa
+    xi_y = (yd - ryd + r * rolld - V * yaw) / (V * cos_d)
+    spin = (yawd * cos_d - sigma * V * sin_d / r0) / V + kappa * cos_d
+    ab = ab_per_delta * dnp
+    gab = G * ab
+    f_lon = -gab * c11 * xi_x
+    f_lat = -gab * c22 * xi_y - gab * math.sqrt(ab) * c23 * spin
+    f_lin = math.sqrt(f_lon * f_lon + f_lat * f_lat + 1e-6)
+    mu_n = mu * n
     # x - x²/3 + x³/27 = 1 - (1 - x/3)³ for x = F'/(μN) <= 3
-    u = ops.maximum(1.0 - f_lin / (3.0 * mu_n + 1e-6), 0.0)
+    u = 1.0 - f_lin / (3.0 * mu_n + 1e-6)
+    if u < 0.0:
+        u = 0.0
     scale = mu_n * (1.0 - u * u * u) / f_lin
     fx = scale * f_lon
     f_eta = scale * f_lat
     fy = -sigma * n * sin_d + f_eta * cos_d
     fz = n * cos_d + sigma * f_eta * sin_d
-    return {
-        "Fx": fx,
-        "Fy": fy,
-        "Fz": fz,
-        "Mx": sigma * b * fz + r * fy,
-        "My": -r * fx,
-        "Mz": -sigma * b * fx,
-        "N": n,
-    }
+    return fx, fy, fz, sigma * b * fz + r * fy, -r * fx, -sigma * b * fx, n
 
 
-def wheel_on_rail(ops, sigma: float, k: ContactConstants, drop: float, q, v, rail: dict, lookup):
-    """One wheel of a wheelset on its rail: the kinematics the solver, its Jacobian and the
-    post-processing all use. ``q``, ``v``: the wheelset's six coordinates and velocities (x, y, z,
-    roll, pitch, yaw; track frame; z from the reference at rest, which lies ``drop`` [m] below
-    nominal); ``rail``: y, z, yd, zd [m, m/s] of this rail's irregularity and kappa [1/m];
-    ``lookup(s)``: the contact geometry (rise, sin_delta, cos_delta, dr, e) at shift ``s``
-    towards the wheel's own flange. Returns :func:`wheel_force`'s dict."""
-    kin = {"xd": v[0], "z": q[2] - drop, "roll": q[3], "yaw": q[5], "yd": v[1], "zd": v[2], "rolld": v[3], "yawd": v[5]}
-    return wheel_force(ops, sigma, k, kin, lookup(sigma * (q[1] - rail["y"])), rail)
-
-
-def wheelset_generalised(ops, left: dict, right: dict, roll):
-    """Generalised forces of both wheels on the wheelset's six Tait–Bryan (Rxyz) coordinates:
-    forces summed, moments mapped by G^T (pitch ≈ 0)."""
-    my, mz = left["My"] + right["My"], left["Mz"] + right["Mz"]
-    cr, sr = ops.cos(roll), ops.sin(roll)
+@njit(cache=True)
+def lookup(s, shift0, inv_ds, cols):
+    """Contact geometry (rise, sin δ, cos δ, Δr, e) at shift ``s`` [m] from ``cols`` (5, m) on the
+    uniform grid shift0 + j/inv_ds, linear, clamped at the ends."""
+    nmax = cols.shape[1] - 2
+    u = (s - shift0) * inv_ds
+    j = int(math.floor(u))
+    if j < 0:
+        j = 0
+    elif j > nmax:
+        j = nmax
+    w = u - j
+    if w < 0.0:
+        w = 0.0
+    elif w > 1.0:
+        w = 1.0
     return (
-        left["Fx"] + right["Fx"],
-        left["Fy"] + right["Fy"],
-        left["Fz"] + right["Fz"],
-        left["Mx"] + right["Mx"],
-        cr * my + sr * mz,
-        -sr * my + cr * mz,
+        cols[0, j] + w * (cols[0, j + 1] - cols[0, j]),
+        cols[1, j] + w * (cols[1, j + 1] - cols[1, j]),
+        cols[2, j] + w * (cols[2, j + 1] - cols[2, j]),
+        cols[3, j] + w * (cols[3, j + 1] - cols[3, j]),
+        cols[4, j] + w * (cols[4, j + 1] - cols[4, j]),
     )
 
 
-class MathOps:
-    """Scalar back end (Python floats) for :func:`wheel_force`: the solver's user function."""
+@njit(cache=True)
+def wheel_on_rail(sigma, c, drop, q, v, ry, rz, ryd, rzd, kappa, shift0, inv_ds, cols):
+    """One wheel of a wheelset with coordinates ``q`` and velocities ``v`` (6,: x, y, z, roll,
+    pitch, yaw; z from the reference at rest, which lies ``drop`` [m] below nominal) on its rail
+    (lateral ry, vertical rz irregularity [m], their rates, curvature [1/m]): the kernel's tuple."""
+    rise, sin_d, cos_d, dr, e = lookup(sigma * (q[1] - ry), shift0, inv_ds, cols)
+    return wheel_kernel(
+        sigma, c, q[2] - drop, q[3], q[5], v[0], v[1], v[2], v[3], v[5], rise, sin_d, cos_d, dr, e, rz, rzd, ryd, kappa
+    )
 
-    import math as _math
 
-    maximum = staticmethod(max)
-    minimum = staticmethod(min)
-    sqrt = staticmethod(_math.sqrt)
-    sin = staticmethod(_math.sin)
-    cos = staticmethod(_math.cos)
+@njit(cache=True)
+def wheelset_generalised(c, drop, q, v, now, rate, kappa, shift0, inv_ds, cols, out):
+    """Generalised forces of both wheels on the wheelset's six Tait–Bryan (Rxyz) coordinates into
+    ``out`` (6,): forces summed, moments mapped by G^T (pitch ≈ 0). ``now``, ``rate`` (4,): left y,
+    right y, left z, right z of the rails and their rates."""
+    for k in range(6):
+        out[k] = 0.0
+    my = 0.0
+    mz = 0.0
+    for si in range(2):
+        sigma = 1.0 - 2.0 * si
+        fx, fy, fz, mx, m_y, m_z, n = wheel_on_rail(
+            sigma, c, drop, q, v, now[si], now[2 + si], rate[si], rate[2 + si], kappa, shift0, inv_ds, cols
+        )
+        out[0] += fx
+        out[1] += fy
+        out[2] += fz
+        out[3] += mx
+        my += m_y
+        mz += m_z
+    cr, sr = math.cos(q[3]), math.sin(q[3])
+    out[4] = cr * my + sr * mz
+    out[5] = -sr * my + cr * mz
 
 
-class NumpyOps:
-    """numpy back end for :func:`wheel_force`."""
+@njit(cache=True)
+def contact_forces(q, v, now, rate, curv, c, drop, shift0, inv_ds, cols):
+    """Generalised contact forces (6n,) on n wheelsets' coordinates ``q``, ``v`` (6n,);
+    ``now``, ``rate`` (4, n) the rails at each wheelset, ``curv`` (n,) the curvature."""
+    n = curv.shape[0]
+    out = np.zeros(6 * n)
+    buf = np.zeros(6)
+    for i in range(n):
+        o = 6 * i
+        wheelset_generalised(
+            c, drop, q[o : o + 6], v[o : o + 6], now[:, i], rate[:, i], curv[i], shift0, inv_ds, cols, buf
+        )
+        out[o : o + 6] = buf
+    return out
 
-    import numpy as _np
 
-    maximum = staticmethod(_np.maximum)
-    minimum = staticmethod(_np.minimum)
-    sqrt = staticmethod(_np.sqrt)
-    sin = staticmethod(_np.sin)
-    cos = staticmethod(_np.cos)
+@njit(cache=True)
+def contact_jacobian(q, v, now, rate, curv, c, drop, shift0, inv_ds, cols, f_ode2, f_ode2_t, eps_q, eps_v):
+    """−(f_ode2 ∂F/∂q + f_ode2_t ∂F/∂v) (6n, 6n) by forward differences; each wheelset's forces
+    depend on its own 6 coordinates and 6 velocities only (block diagonal)."""
+    n = curv.shape[0]
+    J = np.zeros((6 * n, 6 * n))
+    f0 = np.zeros(6)
+    f1 = np.zeros(6)
+    qi = np.zeros(6)
+    vi = np.zeros(6)
+    for i in range(n):
+        o = 6 * i
+        qi[:] = q[o : o + 6]
+        vi[:] = v[o : o + 6]
+        wheelset_generalised(c, drop, qi, vi, now[:, i], rate[:, i], curv[i], shift0, inv_ds, cols, f0)
+        for j in range(6):
+            qi[j] += eps_q[j]
+            wheelset_generalised(c, drop, qi, vi, now[:, i], rate[:, i], curv[i], shift0, inv_ds, cols, f1)
+            qi[j] -= eps_q[j]
+            for r in range(6):
+                J[o + r, o + j] -= f_ode2 * (f1[r] - f0[r]) / eps_q[j]
+            vi[j] += eps_v[j]
+            wheelset_generalised(c, drop, qi, vi, now[:, i], rate[:, i], curv[i], shift0, inv_ds, cols, f1)
+            vi[j] -= eps_v[j]
+            for r in range(6):
+                J[o + r, o + j] -= f_ode2_t * (f1[r] - f0[r]) / eps_v[j]
+    return J
+
+
+@njit(cache=True)
+def wheel_forces_series(q, v, now, rate, curv, c, drop, shift0, inv_ds, cols):
+    """Vertical P and lateral Q [N] (2n, nt) of every wheel (ws1 L, ws1 R, …) over a history:
+    ``q``, ``v`` (n, nt, 6); ``now``, ``rate`` (n, 4, nt); ``curv`` (n, nt)."""
+    n, nt = q.shape[0], q.shape[1]
+    P = np.zeros((2 * n, nt))
+    Q = np.zeros((2 * n, nt))
+    for i in range(n):
+        for t in range(nt):
+            for si in range(2):
+                sigma = 1.0 - 2.0 * si
+                fx, fy, fz, mx, my, mz, nn = wheel_on_rail(
+                    sigma, c, drop, q[i, t], v[i, t], now[i, si, t], now[i, 2 + si, t], rate[i, si, t],
+                    rate[i, 2 + si, t], curv[i, t], shift0, inv_ds, cols,
+                )  # fmt: skip
+                P[2 * i + si, t] = fz
+                Q[2 * i + si, t] = fy
+    return P, Q
+
+
+def wheel_force(sigma: float, k: ContactConstants, kin: dict, geo: dict, rail: dict) -> dict:
+    """The kernel on named values (floats): kin xd, z, roll, yaw, yd, zd, rolld, yawd; geo rise,
+    sin_delta, cos_delta, dr, e; rail z, zd, yd and optional kappa. Returns Fx … Mz, N."""
+    out = wheel_kernel(
+        float(sigma), k.vector(), kin["z"], kin["roll"], kin["yaw"], kin["xd"], kin["yd"], kin["zd"], kin["rolld"],
+        kin["yawd"], geo["rise"], geo["sin_delta"], geo["cos_delta"], geo["dr"], geo["e"], rail["z"], rail["zd"],
+        rail["yd"], rail.get("kappa", 0.0),
+    )  # fmt: skip
+    return dict(zip(("Fx", "Fy", "Fz", "Mx", "My", "Mz", "N"), out, strict=True))

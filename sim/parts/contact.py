@@ -1,10 +1,8 @@
 """Wheel–rail contact of a set of wheelsets: one exudyn element computing every wheel.
 
-The forces come from :func:`sim.contact.law.wheel_on_rail` (the law and its kinematics, written
-once) in two back ends: Python floats for the solver's force function and numpy arrays for its
-Jacobian, a forward difference over all wheelsets and perturbations at once (each wheelset's
-forces depend on its own 6 coordinates and 6 velocities only: 12 perturbations per wheelset in
-one vectorised call replace exudyn's scalar calls). The rails' irregularity at each wheelset and
+The forces and the Jacobian (a forward difference, block diagonal: each wheelset's forces depend
+on its own 6 coordinates and 6 velocities only) are the compiled loops of sim/contact/law.py over
+the one kernel of the law and its kinematics. The rails' irregularity at each wheelset and
 the track curvature are inputs the pre-step function writes into :class:`RailInputs`.
 Wheelset pitch is locked (no spin DOF; wheel spin fixed at V/r0).
 """
@@ -25,7 +23,7 @@ from exudyn.itemInterface import (
 )
 
 from ..contact.geometry import ContactTable
-from ..contact.law import ContactConstants, MathOps, NumpyOps, wheel_on_rail, wheelset_generalised
+from ..contact.law import ContactConstants, contact_forces, contact_jacobian
 
 
 @dataclass
@@ -42,63 +40,23 @@ class RailInputs:
         return cls(np.zeros((4, n)), np.zeros((4, n)), np.zeros(n))
 
 
-def _rail(inputs: RailInputs, si: int, i, expand: bool = False) -> dict:
-    def pick(a):
-        x = a[i]
-        return x[:, None] if expand else x
-
-    return {
-        "y": pick(inputs.now[si]),
-        "z": pick(inputs.now[2 + si]),
-        "yd": pick(inputs.rate[si]),
-        "zd": pick(inputs.rate[2 + si]),
-        "kappa": pick(inputs.curvature),
-    }
-
-
 def contact_functions(table: ContactTable, k: ContactConstants, drop: float, inputs: RailInputs, n: int):
     """(force function, Jacobian function) of the generalised contact forces on n wheelsets' 6n
     coordinates, for exudyn's ObjectGenericODE2."""
-    scalar, vector = table.lookup_scalar(), table.lookup_np()
-    sides = ((1.0, 0), (-1.0, 1))
+    shift0, inv_ds, cols = table.grid()
+    c = k.vector()
     eps_q = np.array([1e-7, 1e-7, 1e-8, 1e-8, 1e-8, 1e-8])
     eps_v = np.array([1e-5, 1e-5, 1e-5, 1e-5, 1e-5, 1e-5])
-    n_pert = 13
-    every = np.arange(n)
-
-    def forces_np(Q, V):
-        """Generalised forces (n, m, 6) for states Q, V (n, m, 6)."""
-        q = [Q[..., j] for j in range(6)]
-        v = [V[..., j] for j in range(6)]
-        left, right = (
-            wheel_on_rail(NumpyOps, sigma, k, drop, q, v, _rail(inputs, si, every, expand=True), vector)
-            for sigma, si in sides
-        )
-        return np.stack(wheelset_generalised(NumpyOps, left, right, q[3]), axis=-1)
-
-    def jac(mbs, t, itemNumber, q, q_t, f_ode2, f_ode2_t):
-        Q = np.repeat(np.asarray(q).reshape(n, 1, 6), n_pert, axis=1)
-        V = np.repeat(np.asarray(q_t).reshape(n, 1, 6), n_pert, axis=1)
-        for j in range(6):
-            Q[:, 1 + j, j] += eps_q[j]
-            V[:, 7 + j, j] += eps_v[j]
-        F = forces_np(Q, V)
-        J = np.zeros((6 * n, 6 * n))
-        for i in range(n):
-            dq = (F[i, 1:7] - F[i, 0]) / eps_q[:, None]  # (6 coords, 6 forces)
-            dv = (F[i, 7:13] - F[i, 0]) / eps_v[:, None]
-            J[6 * i : 6 * i + 6, 6 * i : 6 * i + 6] = -(f_ode2 * dq.T + f_ode2_t * dv.T)
-        return J
+    now, rate, curv = inputs.now, inputs.rate, inputs.curvature
 
     def uf(mbs, t, itemNumber, q, q_t):
-        out = []
-        for i in range(n):
-            qi, vi = q[6 * i : 6 * i + 6], q_t[6 * i : 6 * i + 6]
-            left, right = (
-                wheel_on_rail(MathOps, sigma, k, drop, qi, vi, _rail(inputs, si, i), scalar) for sigma, si in sides
-            )
-            out.extend(wheelset_generalised(MathOps, left, right, qi[3]))
-        return out
+        return contact_forces(np.asarray(q), np.asarray(q_t), now, rate, curv, c, drop, shift0, inv_ds, cols)
+
+    def jac(mbs, t, itemNumber, q, q_t, f_ode2, f_ode2_t):
+        return contact_jacobian(
+            np.asarray(q), np.asarray(q_t), now, rate, curv, c, drop, shift0, inv_ds, cols,
+            float(f_ode2), float(f_ode2_t), eps_q, eps_v,
+        )  # fmt: skip
 
     return uf, jac
 
