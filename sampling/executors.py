@@ -32,21 +32,21 @@ def _worker_main(inbox, outbox, parent_pid: int) -> None:  # pragma: no cover - 
             continue
         if item is None:
             return
-        task_id, fn, args = item
+        gen, task_id, fn, args = item
         try:
             value = fn(*args)
-            outbox.put((task_id, {"kind": "result", "value": value}))
+            outbox.put((gen, task_id, {"kind": "result", "value": value}))
         except BaseException as exc:  # report, never die silently
-            outbox.put(
-                (
-                    task_id,
-                    {"kind": "exception", "reason": f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=4)}"},
-                )
-            )
+            reason = f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=4)}"
+            outbox.put((gen, task_id, {"kind": "exception", "reason": reason}))
 
 
 class LocalPool:
-    """A process pool that survives timeouts and crashed workers."""
+    """A process pool that survives timeouts and crashed workers, and keeps its workers (with
+    their imports) from one ``run`` to the next: a loop cycle's re-simulations start at once.
+
+    Each ``run`` is a generation; a result of an earlier generation (a run abandoned by its
+    consumer) is discarded, and a worker still busy with one is replaced."""
 
     def __init__(self, workers: int = 2, timeout_s: float | None = None, start_method: str = "spawn"):
         if workers < 1:
@@ -54,19 +54,31 @@ class LocalPool:
         self.workers = workers
         self.timeout_s = timeout_s
         self._ctx = mp.get_context(start_method)
+        self._outbox = None
+        self._slots: list[dict] = []
+        self._gen = 0
 
-    def _spawn(self, outbox):
+    def _spawn(self):
         inbox = self._ctx.Queue()
-        proc = self._ctx.Process(target=_worker_main, args=(inbox, outbox, os.getpid()), daemon=True)
+        proc = self._ctx.Process(target=_worker_main, args=(inbox, self._outbox, os.getpid()), daemon=True)
         proc.start()
         return {"proc": proc, "inbox": inbox, "task": None, "started": 0.0}
+
+    def _ensure(self, n: int) -> list[dict]:
+        if self._outbox is None:
+            self._outbox = self._ctx.Queue()
+        self._slots = [s for s in self._slots if s["proc"].is_alive()]
+        while len(self._slots) < n:
+            self._slots.append(self._spawn())
+        return self._slots
 
     def run(self, fn: Callable, tasks: Iterable[tuple[Any, tuple]]) -> Iterator[tuple[Any, dict]]:
         todo = list(tasks)
         if not todo:
             return
-        outbox = self._ctx.Queue()
-        slots = [self._spawn(outbox) for _ in range(min(self.workers, len(todo)))]
+        self._gen += 1
+        gen = self._gen
+        slots = self._ensure(min(self.workers, len(todo)))
         running = 0
         try:
             while todo or running:
@@ -74,13 +86,13 @@ class LocalPool:
                     if slot["task"] is None and todo:
                         task_id, args = todo.pop(0)
                         slot["task"], slot["started"] = task_id, time.monotonic()
-                        slot["inbox"].put((task_id, fn, args))
+                        slot["inbox"].put((gen, task_id, fn, args))
                         running += 1
                 try:
-                    task_id, outcome = outbox.get(timeout=0.2)
+                    g, task_id, outcome = self._outbox.get(timeout=0.2)
                 except queue.Empty:
-                    task_id = None
-                if task_id is not None:
+                    g = task_id = None
+                if task_id is not None and g == gen:
                     for slot in slots:
                         if slot["task"] == task_id:
                             slot["task"] = None
@@ -103,19 +115,34 @@ class LocalPool:
                                 "reason": f"worker process died (exit code {slot['proc'].exitcode})",
                             }
                         slot["proc"].join(5)
-                        slots[i] = self._spawn(outbox)
+                        slots[i] = self._spawn()
                         running -= 1
                         yield tid, outcome
         finally:
-            for slot in slots:
-                try:
-                    if slot["task"] is None and slot["proc"].is_alive():
-                        slot["inbox"].put(None)
-                        slot["proc"].join(2)
-                finally:
-                    if slot["proc"].is_alive():
-                        slot["proc"].kill()
-                        slot["proc"].join(2)
+            for slot in slots:  # a worker still on this run's task (run abandoned) is not reused
+                if slot["task"] is not None:
+                    slot["proc"].kill()
+                    slot["proc"].join(2)
+                    slot["task"] = None
+
+    def close(self) -> None:
+        """Stop the idle workers."""
+        for slot in self._slots:
+            try:
+                if slot["proc"].is_alive():
+                    slot["inbox"].put(None)
+                    slot["proc"].join(2)
+            finally:
+                if slot["proc"].is_alive():
+                    slot["proc"].kill()
+                    slot["proc"].join(2)
+        self._slots = []
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:  # noqa: BLE001 - interpreter shutdown
+            pass
 
 
 class DaskExecutor:

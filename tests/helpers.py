@@ -19,3 +19,9 @@ def die(x):
 def sleepy(x):
     time.sleep(x)
     return x
+
+
+def pid_after(seconds: float) -> int:
+    """The worker's process id, after a pause [s]."""
+    time.sleep(seconds)
+    return os.getpid()

@@ -1,3 +1,5 @@
+import time
+
 import numpy as np
 import pytest
 
@@ -83,3 +85,21 @@ def test_dask_local_cluster_gives_the_same_results_as_the_local_pool():
         ex.close()
     assert all(r["status"] == "ok" for r in local.values())
     assert {i: r["metrics"] for i, r in local.items()} == {i: r["metrics"] for i, r in dask.items()}
+
+
+def test_local_pool_keeps_its_workers_between_runs_and_drops_an_abandoned_runs_results():
+    pool = LocalPool(workers=2, timeout_s=30.0)
+    first = dict(pool.run(helpers.pid_after, [(1, (0.0,)), (2, (0.2,))]))
+    second = dict(pool.run(helpers.pid_after, [(1, (0.0,)), (2, (0.2,))]))
+    assert {o["kind"] for o in [*first.values(), *second.values()]} == {"result"}
+    assert {o["value"] for o in second.values()} <= {o["value"] for o in first.values()}  # same processes
+    # a consumer that stops after the first result: the other task's result must not reach the next run
+    it = pool.run(helpers.pid_after, [(7, (0.0,)), (8, (1.0,))])
+    next(it)
+    it.close()
+    third = dict(pool.run(helpers.pid_after, [(8, (0.0,))]))
+    assert set(third) == {8} and third[8]["kind"] == "result"
+    time.sleep(1.5)  # the abandoned task would have finished by now
+    fourth = dict(pool.run(helpers.pid_after, [(9, (0.0,))]))
+    assert set(fourth) == {9}
+    pool.close()
