@@ -11,7 +11,7 @@ import copy
 import hashlib
 import json
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
@@ -86,7 +86,11 @@ class Limits(Strict):
     derailment_coefficient: float = Field(0.8, gt=0)
     vertical_force_kN: float = Field(160.0, gt=0)
     wheel_load_reduction: float = Field(0.8, gt=0)
-    wheelset_lateral_force_kN: float = Field(55.5, gt=0)
+    wheelset_lateral_force_kN: Annotated[float, Field(gt=0)] | Literal["auto"] = Field(
+        55.5,
+        description="H limit [kN]; 'auto': 15 + P0/3 with P0 the vehicle's own static axle load [kN] (GB/T 5599); "
+        "55.5 is the paper's figure (P0 = 121.5 kN)",
+    )
     overturning_coefficient: float = Field(0.9, gt=0)
     en14067_unloading: float = Field(0.9, gt=0)
 

@@ -180,6 +180,18 @@ def _shortlist(doc, chosen: dict, short: list[dict], by_id: dict) -> None:
         )
 
 
+def _limits_text(exp, study, vehicle) -> str:
+    from .stages import axle_load_kN, h_limit
+
+    lim = dict(zip(METRIC_KEYS, study.limits, strict=True))
+    h_cfg = exp.limits.wheelset_lateral_force_kN
+    p0 = axle_load_kN(vehicle)
+    own = f"15 + P0/3 = {h_limit(vehicle):.1f} kN with this vehicle's static axle load P0 = {p0:.1f} kN"
+    h = f"H ≤ {lim['wheelset_lateral_force_kN']:.1f} kN " + (f"({own})" if h_cfg == "auto" else f"(config; {own})")
+    return (f"Q/P ≤ {lim['derailment_coefficient']:g}, P ≤ {lim['vertical_force_kN']:g} kN, "
+            f"ΔP/P̄ ≤ {lim['wheel_load_reduction']:g}, {h}, D ≤ {lim['overturning_coefficient']:g}")  # fmt: skip
+
+
 def _verification(doc, chosen: dict | None, rob) -> None:
     """The headline: the chosen design against the benchmark on track seeds never used to train or choose."""
     doc.heading("Verdict on unseen track")
@@ -263,6 +275,7 @@ def build_report(study) -> Path:
             ),
             ["solver step", f"{scen.solver.step * 1e3:g} ms"],
             ["metric post-processing", scen.postprocess.method],
+            ["limits", _limits_text(exp, study, scen.vehicle)],
             ["design space", "; ".join(f"{v.name} {v.lower:g}…{v.upper:g} {v.unit}" for v in sp.variables)],
         ],
         name="study",

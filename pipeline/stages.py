@@ -20,6 +20,7 @@ from sampling.executors import DaskExecutor, LocalPool
 from sampling.lhs import latin_hypercube, quality
 from sampling.runner import run_batch
 from sim.metrics import METRIC_KEYS
+from sim.parts.bodies import static_wheel_load
 from surrogate.model import Settings, Surrogate
 from surrogate.quality import cross_validate
 
@@ -57,7 +58,19 @@ class Study:
 
     @property
     def limits(self) -> np.ndarray:
-        return np.array([getattr(self.exp.limits, k) for k in METRIC_KEYS])
+        """The five metrics' limits in the metrics' units (an 'auto' H limit resolved)."""
+        return np.array([h_limit(self.scenario.vehicle) if (v := getattr(self.exp.limits, k)) == "auto" else v
+                         for k in METRIC_KEYS])  # fmt: skip
+
+
+def axle_load_kN(vehicle) -> float:
+    """Static axle load P0 [kN] of a car: its weight over its four wheelsets."""
+    return 2.0 * static_wheel_load(vehicle) / 1e3
+
+
+def h_limit(vehicle) -> float:
+    """GB/T 5599 wheelset lateral force limit 15 + P0/3 [kN] for the vehicle's own axle load."""
+    return 15.0 + axle_load_kN(vehicle) / 3.0
 
 
 def open_study(loaded: Loaded, run_dir: str | Path, *, writer: bool = True) -> Study:

@@ -3,6 +3,8 @@ import pytest
 from pipeline.config import load
 from pipeline.errors import ConfigError
 
+from .conftest import CONFIGS
+
 
 def test_quick_and_paper_configs_validate(quick_path):
     q = load(quick_path).experiment
@@ -78,3 +80,18 @@ def test_a_design_cannot_bypass_the_schemas_bounds():
         apply_design(v, {"k4": 0.0})
     with pytest.raises(ValueError, match="not a finite number"):
         apply_design(v, {"alpha": float("nan")})
+
+
+def test_an_auto_h_limit_follows_the_vehicles_own_axle_load():
+    """GB/T 5599: H ≤ 15 + P0/3 [kN]. The CRH380A-type car (40 750 + 2 × 2280 + 4 × 1901.8 kg) has
+    P0 = 52 917 kg × 9.81 / 4 = 129.8 kN, so 58.3 kN; the paper's 55.5 kN implies P0 = 121.5 kN."""
+    from pipeline.stages import Study, axle_load_kN, h_limit
+
+    loaded = load(CONFIGS / "quick.yaml", ["limits.wheelset_lateral_force_kN=auto"])
+    v = loaded.experiment.build_scenario().vehicle
+    assert axle_load_kN(v) == pytest.approx(52917.2 * 9.81 / 4 / 1e3, rel=1e-9)
+    assert h_limit(v) == pytest.approx(15 + 129.7794 / 3, rel=1e-5)
+    study = Study(loaded=loaded, store=None, space=loaded.experiment.design_space_obj())
+    assert study.limits[3] == pytest.approx(h_limit(v))
+    paper = Study(loaded=load(CONFIGS / "paper.yaml"), store=None, space=None)
+    assert paper.limits[3] == 55.5
