@@ -1,6 +1,7 @@
 """Wheel–rail forces from the recorded states, and the five safety metrics.
 
-Metrics (brief method.md; GB/T 5599, EN 14067-6), each the maximum over the evaluated run:
+Metrics (Zhang et al., Chinese Journal of Mechanical Engineering; GB/T 5599, EN 14067-6), each
+the maximum over the evaluated run:
 
 * ``derailment_coefficient`` Q/P: |lateral| / vertical wheel force per wheel (P floored at
   1 kN so a lifted wheel gives a large finite value; wheel lift is reported separately);

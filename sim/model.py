@@ -235,7 +235,8 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
 
 
 def solver_settings(sc: Scenario) -> exu.SimulationSettings:
-    """Implicit generalized-alpha with modified Newton (brief exudyn-notes.md)."""
+    """Implicit generalized-alpha with modified Newton (the settings measured for this model:
+    docs/benchmarks.md, 'One simulation')."""
     s = exu.SimulationSettings()
     ti = s.timeIntegration
     ti.endTime = sc.solver.end_time

@@ -196,8 +196,8 @@ class CurveLayout(Strict):
 
     Positions count along the track from where the leading wheelset starts, like the
     distances the metrics report. Curvature and cant ramp linearly along each transition. Cant is either given or
-    set for a balance speed, h = S·sin(atan(V_bal²/(R g))) ≈ V_bal²·S/(R g) (brief
-    scenarios.md C), with S the distance between the rail centres."""
+    set for a balance speed, h = S·sin(atan(V_bal²/(R g))) ≈ V_bal²·S/(R g) (Jia, Jin,
+    Chen, Yang 2023), with S the distance between the rail centres."""
 
     kind: Literal["curve"] = "curve"
     direction: Literal["left", "right"] = "left"
@@ -271,7 +271,7 @@ class WindHistory(Strict):
 
 class AeroCoefficients(Strict):
     """Quasi-steady aerodynamic coefficients of the car body against the yaw angle β of the
-    relative wind: F = ½ρu²A·C_F(β), M = ½ρu²A·L·C_M(β) (brief scenarios.md B, C). Axes x
+    relative wind: F = ½ρu²A·C_F(β), M = ½ρu²A·L·C_M(β) (Hosoi & Tanifuji 2012; Jia et al. 2023). Axes x
     forward, y to leeward, z up; moments about the point ``moment_reference_height`` above rail
     top below the car-body centre (default: the car-body centre of gravity)."""
 

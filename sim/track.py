@@ -5,7 +5,7 @@ c (height difference left minus right rail) and gauge deviation g. Rails:
 left lateral = a + g/2, right lateral = a - g/2; left vertical = v + c/2, right = v - c/2
 (lateral positive to the left, vertical positive up).
 
-Spectra (brief vehicle-data.md):
+Spectra (TB/T 3352-2014; the German high-speed spectra as used in vehicle-dynamics studies):
 * TB/T 3352-2014 ballastless track: S(f) = A/f^n piecewise, f [1/m], S [mm²/(1/m)];
 * German high-speed low/high disturbance (one-sided PSD in Ω [rad/m]); the cross-level
   formula (A_v/b²) gives the roll *angle*, converted to a height difference over 2b.

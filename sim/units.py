@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import re
 
-GRAVITY = 9.81  # m/s², the value the brief's formulas use (one constant for the whole model)
+GRAVITY = 9.81  # m/s², the value the cited papers' formulas use (one constant for the whole model)
 
 # unit -> (dimension, factor to SI)
 _UNITS: dict[str, tuple[str, float]] = {

@@ -13,7 +13,7 @@ Time histories of the natural wind speed: ramp-and-hold, harmonic, and a gust: a
 from the mean to the peak, a hold, a 1 − cos fall. The gust is this project's parametric
 stand-in for the EN 14067-6 "Chinese hat" (the normative annex's shape could not be checked
 here); with a 6 s hold at 30 m/s over a 15 m/s mean it is the gust Jia et al. (2023) used
-(brief scenarios.md C).
+(Jia, Jin, Chen, Yang 2023).
 """
 
 from __future__ import annotations

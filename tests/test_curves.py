@@ -51,7 +51,7 @@ def test_layout_heading_versine_and_balance_cant():
     geo = layout_geometry(lay, 600.0)
     # heading turned at the exit: half of each transition plus the circle, over R
     assert geo.heading[-1] == pytest.approx((50 + 200 + 50) / 2000, rel=1e-3)
-    # balance cant h = S sin(atan(V²/(R g))) (≈ V² S / (R g), brief scenarios.md C)
+    # balance cant h = S sin(atan(V²/(R g))) (≈ V² S / (R g), Jia et al. 2023)
     v = V_KMH / 3.6
     assert lay.cant_height == pytest.approx(1.5 * np.sin(np.arctan(v**2 / (2000 * G))), rel=1e-9)
     assert lay.cant_height == pytest.approx(v**2 * 1.5 / (2000 * G), rel=0.04)  # small-angle form

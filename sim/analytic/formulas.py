@@ -1,4 +1,4 @@
-"""Published closed-form formulas (brief scenarios.md §A–C)."""
+"""Published closed-form formulas (Kim, Song & Koo 2021; Hosoi & Tanifuji 2012; Nadal)."""
 
 from __future__ import annotations
 

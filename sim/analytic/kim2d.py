@@ -3,7 +3,7 @@
 Nine-equation static equilibrium of car body (2), bogie (1) and wheelset (0), each with
 lateral x, vertical y and roll θ, under a steady wind force Pt at angle φw above horizontal,
 acting d above and l beside the body centre of gravity, on straight track or a curve given as
-an uncompensated lateral acceleration (brief scenarios.md §A, equations restated there).
+an uncompensated lateral acceleration (the equilibrium of Kim, Song & Koo's 2-D quarter model).
 Spring forces are linear in the displacements, so the system is solved exactly as a 9×9
 linear system. The paper's letters (P lateral, Q vertical) are converted: here P is vertical.
 The harmonic part: natural frequencies of the body on the secondary suspension and the
