@@ -187,3 +187,22 @@ def _realisation_rows(path):
         return st.realisations()
     finally:
         st.close()
+
+
+def test_load_cases_and_realisations_combine_worst_case_per_seed_then_aggregate():
+    """Each seed's result is the worst over the load cases (naming the case); the design's metric is
+    the aggregate of those per-seed worst values."""
+    from pipeline.robust import _per_seed
+
+    def row(seed, case, qp):
+        return {"seed": seed, "load_case": case, "status": "ok", "reason": None,
+                "metrics": {"derailment_coefficient": qp}, "max_location": {"derailment_coefficient": {}}}  # fmt: skip
+
+    rows = [row(1, "straight", 0.2), row(1, "curve", 0.5), row(2, "straight", 0.4), row(2, "curve", 0.3)]
+    per = _per_seed(rows, 2)
+    assert [s for s, _ in per] == [1, 2]
+    assert [r["metrics"]["derailment_coefficient"] for _, r in per] == [0.5, 0.4]
+    assert per[0][1]["max_location"]["derailment_coefficient"]["case"] == "curve"
+    out = aggregate(per, RobustSpec((1, 2), "mean"))
+    assert out["metrics"]["derailment_coefficient"] == pytest.approx(0.45)
+    assert out["max_location"]["derailment_coefficient"] == {"case": "curve", "realisation": 1}
