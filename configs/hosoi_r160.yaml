@@ -1,4 +1,4 @@
-# Hosoi & Tanifuji's case (brief scenarios.md B): a narrow-gauge express car on the R = 160 m
+# Hosoi & Tanifuji's case (2012): a narrow-gauge express car on the R = 160 m
 # curve (cant 65 mm) at 40 km/h, wind from the outer side (it pushes inwards, like the cant
 # excess at this speed), ramped over 20 s before the curve. For `crosswind safe-speed` and
 # `crosswind cwc` (critical wind at 25 and 40 km/h). The design space brackets this car's

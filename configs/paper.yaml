@@ -1,4 +1,4 @@
-# The paper's full study (Zhang et al., brief method.md): 200 LHS samples, paper MLP,
+# The paper's full study (Zhang, Li, Zhang, Piao, Chinese Journal of Mechanical Engineering): 200 LHS samples, paper MLP,
 # NSGA-III 300 x 300 with 210 reference directions, 20 re-simulations per cycle, 35 %.
 name: paper
 description: >

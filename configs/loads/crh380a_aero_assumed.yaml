@@ -1,8 +1,8 @@
 name: head car, quasi-steady coefficients vs yaw angle (ASSUMED shape through the paper's CFD point)
 source: >
   ASSUMPTION, to be replaced by measured coefficients for the vehicle. Anchored on the paper's
-  steady CFD loads on the head car at 350 km/h + 15 m/s crosswind (yaw angle 8.77 deg, brief
-  method.md): C = F/(q A), M/(q A L) with q = rho u^2 / 2, u = 98.37 m/s. Reference area 10 m^2
+  steady CFD loads on the head car at 350 km/h + 15 m/s crosswind (yaw angle 8.77 deg, Zhang
+  et al.): C = F/(q A), M/(q A L) with q = rho u^2 / 2, u = 98.37 m/s. Reference area 10 m^2
   and length 3 m (the reference values of the EN 14067 series; only the product with the
   coefficients matters). Shape against yaw angle: Baker's correlation for crosswind coefficients,
   C(beta) = C(beta0) (sin beta / sin beta0)^1.5 up to a critical yaw angle, taken as 40 deg, and

@@ -1,6 +1,6 @@
 name: JR express leading car, coefficients against yaw angle (Hosoi & Tanifuji at 60 deg, shape ASSUMED)
 source: >
-  Hosoi & Tanifuji (2012) (brief scenarios.md B): leading car at yaw angle 60 deg C_S = 1.07,
+  Hosoi & Tanifuji (2012): leading car at yaw angle 60 deg C_S = 1.07,
   C_L = 0.60 on the side area S; the side force acts at the side-surface centre (wind-pressure
   centre 2.24 m above rail), the lift at the body bottom centre (no roll moment). ASSUMPTIONS:
   side area S = 20 m x 3 m = 60 m^2 as the reference area; the shape against yaw angle of

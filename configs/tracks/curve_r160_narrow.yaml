@@ -1,6 +1,6 @@
 name: narrow-gauge curve R 160 m, cant 65 mm (Hosoi & Tanifuji), smooth
 source: >
-  Hosoi & Tanifuji (2012) (brief scenarios.md B): R = 160 m, transition curves 65 m, circular
+  Hosoi & Tanifuji (2012): R = 160 m, transition curves 65 m, circular
   curve 100 m, cant 65 mm, gauge 1067 mm; their loads are ramped over 20 s before the curve,
   so 230 m of straight come first (20 s at 40 km/h). No irregularity (the paper's quasi-static
   overturning check). ASSUMPTION: 1130 mm between rail centres for the cant angle; UIC60 1:40

@@ -1,6 +1,6 @@
 name: high-speed curve R 7000 m, cant 175 mm, TB/T 3352 irregularity, UIC60 1:40
 source: >
-  Curve after Jia, Jin, Chen, Yang (2023) (brief scenarios.md C): straight - clothoid - circle
+  Curve after Jia, Jin, Chen, Yang (2023): straight - clothoid - circle
   (200 m) - clothoid - straight, R = 7000 m, cant 175 mm = the balance cant for 350 km/h with
   S = 1500 mm. ASSUMPTION: transitions 590 m, the upper end of the paper's 100-590 m range (the
   paper ties each length to radius and speed without printing the table); 50 m of straight first,

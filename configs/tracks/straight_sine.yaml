@@ -1,5 +1,5 @@
 name: straight track, vertical sine irregularity A = 0.5 mm, lambda = 97.2 m (verification)
-source: the paper's verification case 2 (brief method.md)
+source: the paper's verification case 2 (Zhang et al.)
 rail_profile: ../profiles/MBench_UIC60_v3.prr
 track_gauge: 1435 mm
 friction: 0.3

@@ -1,7 +1,7 @@
 name: straight ballastless track, TB/T 3352-2014 irregularity, UIC60 1:40
 source: >
   Irregularity spectrum: TB/T 3352-2014 (Chinese ballastless high-speed track), coefficients
-  from brief vehicle-data.md. Rail: UIC60 already canted 1:40 (Manchester contact benchmark,
+  as published in the standard. Rail: UIC60 already canted 1:40 (Manchester contact benchmark,
   CONTACT examples, Apache-2.0). Steel E = 210 GPa, nu = 0.28 (textbook). Friction 0.3 and
   rail crown radius 300 mm (UIC60 head) as in the Manchester benchmark.
   ASSUMPTION: normal contact damping 1e5 N*s/m (order used in the literature).

@@ -1,13 +1,15 @@
 # CRH380A-type head car, trailer bogies, with the paper's benchmark suspension.
 name: CRH380A-type head car (paper benchmark suspension)
 source: >
-  Masses, inertias, geometry, dampers, traction rod and bump stop: brief vehicle-data.md
-  ("derived" CRH380A-family values from a public repository, not official data).
+  Masses, inertias, geometry, dampers, traction rod and bump stop: "derived"
+  CRH380A-family values from a public repository, derived there from a commercial simulation model
+  (plausible CRH2/CRH380A values, not official data).
   Car-body mass 40 750 kg, air springs 150/150/200 kN/m, yaw-damper series spring 35 MN/m and
   the nine design variables at their benchmark values: Zhang et al., "Optimization on the
-  Crosswind Stability of Trains Using Neural Network Surrogate Model" (brief method.md).
+  Crosswind Stability of Trains Using Neural Network Surrogate Model" (Chinese Journal of Mechanical Engineering).
   ASSUMPTIONS (no public value found): mounting heights of secondary elements; wheelset
-  Jz = Jx (as the brief says); air-spring vertical damping from vehicle-data.md.
+  Jz = Jx (no value published); air-spring vertical damping from the same derived data set.
+  Axle load: 52 917 kg over four axles, P0 = 129.8 kN (docs/model.md, 'Axle load and the H limit').
 carbody:
   mass: 40750 kg
   inertia_xx: 110.2e3 kg*m^2
@@ -61,6 +63,6 @@ secondary:  # per bogie
     force: [2 kN, 5 kN, 11 kN, 25.5 kN, 49 kN]
 wheel:
   profile: ../profiles/MBench_S1002_v3.prw   # S1002 (CONTACT examples, Apache-2.0; see profiles/README.md)
-  flange_back_spacing: 1360 mm   # S1002 standard; brief lists 1353 mm for CRH380A (LMA wheel)
+  flange_back_spacing: 1360 mm   # S1002 standard; the derived data set lists 1353 mm for CRH380A (LMA wheel)
   taping_line_offset: 70 mm
   transverse_radius: inf          # ASSUMPTION: conical tread for the Hertz ellipse

@@ -1,7 +1,7 @@
 # JR narrow-gauge (1067 mm) limited-express car, for the R = 160 m low-speed curve case.
 name: JR narrow-gauge express car (Hosoi & Tanifuji data, gaps assumed)
 source: >
-  Hosoi & Tanifuji (2012) 42-DOF model (brief scenarios.md B): bogie frame 2.45 t, wheelset
+  Hosoi & Tanifuji (2012) 42-DOF model: bogie frame 2.45 t, wheelset
   1.6 t, wheelbase 2.3 m, bogie centres 14.4 m, axle-spring lateral spacing 1.64 m, air-spring
   spacing 1.93 m, bogie CG 0.50 m, body CG 1.67 m, radii of gyration (roll/pitch/yaw) body
   1.5/6.5/6.0 m, bogie 0.53/0.80/0.78 m, wheelset 0.59/0.25/0.59 m (inertias = m r^2; the body's

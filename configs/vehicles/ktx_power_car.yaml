@@ -1,7 +1,7 @@
 name: KTX power car (full vehicle, for comparison with Kim's 2-D model)
 source: >
   Masses, car-body roll inertia, heights, lateral spans and suspension stiffnesses from the
-  2-D quarter model of Kim, Song & Koo (2021) (brief scenarios.md section A; stiffnesses in
+  2-D quarter model of Kim, Song & Koo (2021) (stiffnesses in
   kN/mm, see ktx_power_car_2d.yaml for the unit correction), scaled to the full car: car body
   54 960 kg with 4 x 13 246 kg·m² roll inertia (the quarter model carries a quarter of mass and
   inertia), bogie 2420 kg, wheelset 1745 kg. Heights follow the quarter model's chain

@@ -1,7 +1,7 @@
 name: KTX power car, 2-D quarter model (Kim, Song & Koo 2021)
 source: >
   Kim, Song, Koo (2021), theoretical derailment under crosswind with frequency, input data
-  table of the 2-D quarter model (brief scenarios.md, section A). Aerodynamics: Cy = 0.6,
+  table of the 2-D quarter model. Aerodynamics: Cy = 0.6,
   side area 70.5 m², rho = 1.275 kg/m³ from the same paper; the quarter model carries a
   quarter of the car's wind force.
   UNIT CORRECTION: the paper prints the stiffnesses in "kg/mm", but the values match kN/mm:
