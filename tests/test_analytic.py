@@ -80,6 +80,7 @@ def test_resonance_peak_at_the_natural_frequency(q):
     assert near > far
 
 
+@pytest.mark.slow
 def test_cli_json_keys():
     def run(*a):
         res = subprocess.run(

@@ -59,6 +59,7 @@ def test_combine_keeps_the_worst_metric_and_the_case_that_set_it():
     assert diverged["cases"]["straight"]["metrics"] == a["metrics"]
 
 
+@pytest.mark.slow
 def test_sampling_with_two_cases_stores_the_worst_case(tmp_path):
     cfg = _write(
         tmp_path,

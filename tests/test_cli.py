@@ -43,6 +43,7 @@ def test_bad_config_exits_2_with_the_path(tmp_path):
     assert res.returncode == 2 and "expected 'benchmark' or a JSON file" in res.stderr
 
 
+@pytest.mark.slow
 def test_simulate_json_and_history(tmp_path):
     design = tmp_path / "d.json"
     design.write_text(
@@ -100,6 +101,7 @@ def _cmd(pid: str) -> str:
         return ""
 
 
+@pytest.mark.slow
 def test_kill_9_during_sampling_loses_only_what_was_in_flight(tmp_path):
     run = tmp_path / "run"
     args = [
@@ -154,6 +156,7 @@ def test_kill_9_during_sampling_loses_only_what_was_in_flight(tmp_path):
     assert all(after[i] == w for i, w in before.items())  # finished ones were not redone
 
 
+@pytest.mark.slow
 def test_run_end_to_end_status_report_and_resume(tmp_path):
     run = tmp_path / "run"
     sets = [

@@ -64,6 +64,7 @@ def test_layout_heading_versine_and_balance_cant():
     ]  # fmt: skip
 
 
+@pytest.mark.slow
 def test_balanced_cant_leaves_no_net_lateral_force_nor_unloading():
     sc, r, h, w = _run("scenario.track.layout.balance_speed=250 km/h")
     p_st = r["static_wheel_load_kN"] * 1e3
@@ -79,6 +80,7 @@ def test_balanced_cant_leaves_no_net_lateral_force_nor_unloading():
     assert loc["segment"] in ("transition in", "circle", "transition out") and loc["track_position_m"] > 0
 
 
+@pytest.mark.slow
 def test_cant_deficiency_loads_the_outer_wheels_by_the_quasi_static_amount():
     sc, r, h, w = _run("scenario.track.layout.cant=0 mm")
     mass, mh = _mass_height(sc)

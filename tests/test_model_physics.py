@@ -11,6 +11,8 @@ from sim.simulate import simulate
 
 from .conftest import scenario
 
+pytestmark = pytest.mark.slow  # every test here runs the vehicle model for seconds
+
 SMOOTH = "scenario.track=tracks/straight_smooth.yaml"
 NO_WIND = "scenario.wind=loads/no_wind.yaml"
 G = 9.81

@@ -46,6 +46,7 @@ def test_ktx_sway_frequencies_agree_with_kims_2d_model():
     assert 0.6 * kim["lateral_hz"] < lower["frequency_hz"] < kim["lateral_hz"]
 
 
+@pytest.mark.slow
 def test_modes_cli_json():
     res = subprocess.run(
         [

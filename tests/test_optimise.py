@@ -182,6 +182,7 @@ def _loop(prob, rec, evaluator, s, make, limit=3.0, **kw):
     )
 
 
+@pytest.mark.slow
 def test_loop_converges_on_shifted_dtlz2():
     """The paper-style MLP loop meets its 35 % criterion on a smooth 9-variable problem. Which cycle
     depends on the SIMD kernels torch picks (measured: cycle 7 on an AVX-512 machine, 13 with
@@ -281,6 +282,7 @@ def test_output_floor_keeps_predictions_within_reach_of_the_simulations():
     assert len(guarded["F"]) > 0 and np.all(guarded["F"] >= floor - 1e-9)
 
 
+@pytest.mark.slow
 def test_polish_moves_front_points_onto_the_true_front_of_an_exact_model():
     """DTLZ2's front needs the distance variables x5..x9 at 0.5 (g = 0); a front with them
     off 0.5 is dominated by the same angles with g = 0, and polishing on the exact function
@@ -364,6 +366,7 @@ def test_optimistic_infill_takes_half_from_the_lower_confidence_bound_pool():
         _loop(*_setup(max_cycles=1)[:3], s, make)  # a single network has no std
 
 
+@pytest.mark.slow
 def test_final_polish_improves_predictions_within_the_trust_region():
     from dataclasses import replace
 

@@ -15,7 +15,7 @@ from pipeline.stages import make_executor, open_study, stage_optimise, stage_sam
 from .conftest import CONFIGS
 
 # results pass through trained networks: CI runs these again under other SIMD kernels (.ci/run)
-pytestmark = pytest.mark.numerics
+pytestmark = [pytest.mark.numerics, pytest.mark.slow]
 
 SMALL = [
     "scenario.solver.end_time=1 s",

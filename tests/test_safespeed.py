@@ -89,6 +89,7 @@ def _cli(*args):
     return json.loads(out.stdout)
 
 
+@pytest.mark.slow
 def test_safe_speed_decreases_as_the_wind_gets_stronger():
     res = {}
     for w in (25, 30):
@@ -104,6 +105,7 @@ def test_safe_speed_decreases_as_the_wind_gets_stronger():
         assert max(holds) == pytest.approx(r["safe_speed_kmh"])
 
 
+@pytest.mark.slow
 def test_cwc_writes_the_curve_and_its_plot(tmp_path):
     r = _cli("cwc", str(CONFIGS / "quick.yaml"), "--out", str(tmp_path), "--speeds", "200,350",
              "--wind-min", "10", "--wind-max", "45", "--tolerance", "8", *STRAIGHT_AERO, "--json")  # fmt: skip

@@ -64,6 +64,7 @@ def test_runner_retries_then_records_failure_and_carries_on():
     assert "after 2 attempts" in recorded[1]["reason"]
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_gives_the_same_results_as_the_local_pool():
     """The same seeded LHS designs through the real model: identical metrics either way."""
     from .conftest import scenario

@@ -88,6 +88,7 @@ def _run(*sets, end):
     return r
 
 
+@pytest.mark.slow
 def test_gust_unloads_more_than_the_steady_wind_of_the_same_mean():
     steady = _run("scenario.wind.history.mean_speed=15 m/s", end="6 s")
     gust = _run(
@@ -102,6 +103,7 @@ def test_gust_unloads_more_than_the_steady_wind_of_the_same_mean():
     assert gust["max_location"]["en14067_unloading"]["time_s"] > 2.5  # during the gust, not the ramp
 
 
+@pytest.mark.slow
 def test_harmonic_wind_at_the_sway_frequency_resonates():
     sc = scenario(SMOOTH, "scenario.wind.scale=0")
     sway = next(m for m in vehicle_modes(sc, max_hz=3) if m["name"].startswith("car-body lower sway"))
