@@ -222,20 +222,22 @@ class RunStore:
 
     def record(self, sim_id: int, result: dict) -> None:
         """Commit one finished simulation (any status) immediately."""
-        status = result.get("status", "error")
+        self._record("simulations", sim_id, result)
+
+    def _record(self, table: str, row_id: int, result: dict) -> None:
         with self.transaction() as db:
             db.execute(
-                "UPDATE simulations SET status = ?, reason = ?, metrics = ?, max_location = ?, wall_time_s = ?,"
+                f"UPDATE {table} SET status = ?, reason = ?, metrics = ?, max_location = ?, wall_time_s = ?,"
                 " simulated_time_s = ?, attempts = attempts + 1, finished_at = ? WHERE id = ?",
                 (
-                    status,
+                    result.get("status", "error"),
                     result.get("reason"),
                     json.dumps(result.get("metrics")),
                     json.dumps(result.get("max_location")),
                     result.get("wall_time_s"),
                     result.get("simulated_time_s"),
                     time.time(),
-                    sim_id,
+                    row_id,
                 ),
             )
 
@@ -261,21 +263,7 @@ class RunStore:
 
     def record_realisation(self, run_id: int, result: dict) -> None:
         """Commit one finished realisation run (any status) immediately."""
-        with self.transaction() as db:
-            db.execute(
-                "UPDATE realisations SET status = ?, reason = ?, metrics = ?, max_location = ?, wall_time_s = ?,"
-                " simulated_time_s = ?, attempts = attempts + 1, finished_at = ? WHERE id = ?",
-                (
-                    result.get("status", "error"),
-                    result.get("reason"),
-                    json.dumps(result.get("metrics")),
-                    json.dumps(result.get("max_location")),
-                    result.get("wall_time_s"),
-                    result.get("simulated_time_s"),
-                    time.time(),
-                    run_id,
-                ),
-            )
+        self._record("realisations", run_id, result)
 
     def realisations(self, ids: list[int] | None = None) -> list[dict]:
         """Realisation runs (all, or ``ids`` in that order)."""

@@ -27,17 +27,23 @@ def cases_hash(cases: tuple[tuple[str, Scenario], ...], design_si: dict[str, flo
     return hashlib.sha256("|".join(parts).encode()).hexdigest()[:24]
 
 
-def combine(results: list[tuple[str, dict]]) -> dict:
-    """One result from per-case results [(name, result)]: worst metrics, first failure."""
-    out: dict = {
+def combined_skeleton(results: list[tuple[object, dict]], key: str) -> dict:
+    """The result several runs [(label, result)] make together, before its metrics: ok, the summed
+    simulated and wall times, and each run's status, reason and metrics under ``key``."""
+    return {
         "status": "ok",
         "reason": None,
         "metrics": None,
         "max_location": None,
         "simulated_time_s": sum(r.get("simulated_time_s") or 0.0 for _, r in results),
         "wall_time_s": sum(r.get("wall_time_s") or 0.0 for _, r in results),
-        "cases": {name: {k: r.get(k) for k in ("status", "reason", "metrics")} for name, r in results},
+        key: {str(name): {k: r.get(k) for k in ("status", "reason", "metrics")} for name, r in results},
     }
+
+
+def combine(results: list[tuple[str, dict]]) -> dict:
+    """One result from per-case results [(name, result)]: worst metrics, first failure."""
+    out = combined_skeleton(results, "cases")
     bad = [(n, r) for n, r in results if r.get("status") != "ok"]
     if bad:
         name, r = bad[0]

@@ -27,6 +27,8 @@ import numpy as np
 from sim.metrics import LOWER_IS_WORSE
 from sim.params import Scenario, SpectrumIrregularity
 
+from .cases import combined_skeleton
+
 AGGREGATES = ("mean", "max", "mean_plus_k_sigma", "cvar")
 
 
@@ -100,15 +102,7 @@ def aggregate(results: list[tuple[int, dict]], spec: RobustSpec) -> dict:
     the seed, and no metrics (a missing seed leaves the aggregate unknown). ``max_location`` is the
     worst seed's location of each maximum, with ``realisation`` = that seed; ``realisations`` keeps
     every seed's status and metrics."""
-    out: dict = {
-        "status": "ok",
-        "reason": None,
-        "metrics": None,
-        "max_location": None,
-        "simulated_time_s": sum(r.get("simulated_time_s") or 0.0 for _, r in results),
-        "wall_time_s": sum(r.get("wall_time_s") or 0.0 for _, r in results),
-        "realisations": {str(s): {k: r.get(k) for k in ("status", "reason", "metrics")} for s, r in results},
-    }
+    out = combined_skeleton(results, "realisations")
     bad = [(s, r) for s, r in results if r.get("status") != "ok"]
     if bad:
         seed, r = bad[0]
