@@ -121,25 +121,28 @@ def main() -> None:
     ok_designs = [d for d in names if all(done[(d, s)]["status"] == "ok" for s in seeds)]
     n_d, n_s = len(ok_designs), len(seeds)
     print(f"\nRepeatability: share of variance due to the design, {n_d} designs × {n_s} realisations")
-    print("| method | " + " | ".join(METRIC_KEYS) + " |")
-    print("|---" * (len(METRIC_KEYS) + 1) + "|")
-    for method in METHODS:
-        cells = []
-        for key in METRIC_KEYS:
-            table = np.array([[done[(d, s)]["metrics"][method][key] for s in seeds] for d in ok_designs])
-            share, _, _ = variance_share(table)
-            cells.append(f"{share:.2f}")
-        print(f"| {method} | " + " | ".join(cells) + " |")
+
+    def share(method, key):
+        table = np.array([[done[(d, s)]["metrics"][method][key] for s in seeds] for d in ok_designs])
+        return f"{variance_share(table)[0]:.2f}"
+
+    print_table(share)
     print(f"\nBenchmark over {len(bench_seeds)} realisations: mean ± σ (CV)")
+    bench = [done[("bench", s)]["metrics"] for s in bench_seeds if done[("bench", s)]["metrics"]]
+
+    def scatter(method, key):
+        v = np.array([m[method][key] for m in bench])
+        return f"{v.mean():.4g} ± {v.std(ddof=1):.2g} ({100 * v.std(ddof=1) / v.mean():.1f} %)"
+
+    print_table(scatter)
+
+
+def print_table(cell) -> None:
+    """A markdown table, one row per post-processing method, one column per metric: cell(method, key)."""
     print("| method | " + " | ".join(METRIC_KEYS) + " |")
     print("|---" * (len(METRIC_KEYS) + 1) + "|")
     for method in METHODS:
-        cells = []
-        for key in METRIC_KEYS:
-            runs = [done[("bench", s)]["metrics"] for s in bench_seeds]
-            v = np.array([m[method][key] for m in runs if m])
-            cells.append(f"{v.mean():.4g} ± {v.std(ddof=1):.2g} ({100 * v.std(ddof=1) / v.mean():.1f} %)")
-        print(f"| {method} | " + " | ".join(cells) + " |")
+        print(f"| {method} | " + " | ".join(cell(method, key) for key in METRIC_KEYS) + " |")
 
 
 if __name__ == "__main__":

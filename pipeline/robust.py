@@ -21,20 +21,21 @@ from sim.metrics import METRIC_KEYS
 from sim.simulate import model_hash
 
 
-def _runs(cases, seeds, design_si: dict, design: dict, role: str) -> tuple[list[tuple], list]:
-    """Realisation runs of one design: store rows (hash, design, case, seed, role) and scenarios."""
+def _runs(cases, seeds, design_si: dict, design: dict, role: str) -> tuple[list[tuple], list, dict]:
+    """Realisation runs of one design: store rows (hash, design, case, seed, role), their
+    scenarios, and the design in SI units."""
     rows, scen = [], []
     for seed in seeds:
         for name, sc in cases:
             s = with_track_seed(sc, seed)
             rows.append((model_hash(s, design_si), design, name, int(seed), role))
             scen.append(s)
-    return rows, scen
+    return rows, scen, design_si
 
 
-def robust_hash(cases, spec: RobustSpec, design_si: dict) -> str:
-    """Hash of a design's aggregate: the aggregate settings and every training run's model hash."""
-    rows, _ = _runs(cases, spec.track_seeds, design_si, {}, "train")
+def robust_hash(spec: RobustSpec, rows: list[tuple]) -> str:
+    """Hash of a design's aggregate: the aggregate settings and every training run's model hash
+    (``rows`` from :func:`_runs`)."""
     head = json.dumps({"aggregate": spec.aggregate, "k": spec.k, "alpha": spec.alpha}, sort_keys=True)
     return hashlib.sha256("|".join([head, *(f"{r[2]}:{r[3]}:{r[0]}" for r in rows)]).encode()).hexdigest()[:24]
 
@@ -49,21 +50,21 @@ def _per_seed(rows: list[dict], n_cases: int) -> list[tuple[int, dict]]:
     return out
 
 
-def run_realisations(study, plans: dict[int, tuple[list[tuple], list]], executor, on_done) -> None:
-    """Simulate the pending runs of ``plans`` ({owner: (rows, scenarios)}); ``on_done(owner, rows)``
-    is called once all of an owner's runs are stored (at once for an owner already complete)."""
+def run_realisations(study, plans: dict[int, tuple[list[tuple], list, dict]], executor, on_done) -> None:
+    """Simulate the pending runs of ``plans`` ({owner: :func:`_runs`}); ``on_done(owner, rows)`` is
+    called once all of an owner's runs are stored (at once for an owner already complete)."""
     store = study.store
     ids_of, owners, scen, tasks = {}, {}, {}, []
-    for owner, (rows, scens) in plans.items():
+    for owner, (rows, scens, design_si) in plans.items():
         ids = store.plan_realisations(rows)
         ids_of[owner] = ids
-        for rid, row, s in zip(ids, rows, scens, strict=True):
+        for rid, s in zip(ids, scens, strict=True):
             owners.setdefault(rid, []).append(owner)
             if rid not in scen:
                 scen[rid] = s
-                tasks.append((rid, row[1]))
+                tasks.append((rid, design_si))
     pending = {r["id"] for r in store.realisations(list(scen)) if r["status"] == "pending"}
-    tasks = [(rid, study.space.to_si(study.space.vector(d, check_bounds=False))) for rid, d in tasks if rid in pending]
+    tasks = [(rid, si) for rid, si in tasks if rid in pending]
     waiting = {owner: {i for i in ids if i in pending} for owner, ids in ids_of.items()}
     for owner, left in waiting.items():
         if not left:
@@ -85,18 +86,16 @@ def simulate_robust(study, X: np.ndarray, origin: str, cycle: int | None, execut
     """Plan designs X (k, d) and simulate each on every training seed × load case; a design's row
     gets the aggregate of its per-seed metrics (each worst over the load cases)."""
     spec, cases, space, store = study.robust, study.cases, study.space, study.store
-    plan = []
+    plan, runs = [], []
     for x in np.atleast_2d(X):
         space.check(x)
-        plan.append((robust_hash(cases, spec, space.to_si(x)), space.as_dict(x)))
+        runs.append(_runs(cases, spec.track_seeds, space.to_si(x), space.as_dict(x), "train"))
+        plan.append((robust_hash(spec, runs[-1][0]), space.as_dict(x)))
     ids = store.plan(plan, origin, cycle)
-    todo = store.pending(ids)
+    todo = {r["id"] for r in store.pending(ids)}
     if progress:
         progress.start(len(ids), already=len(ids) - len(todo))
-    plans = {}
-    for r in todo:
-        si = space.to_si(space.vector(r["design"], check_bounds=False))
-        plans[r["id"]] = _runs(cases, spec.track_seeds, si, r["design"], "train")
+    plans = {i: r for i, r in zip(ids, runs, strict=True) if i in todo}
 
     def on_done(design_id, rows):
         result = aggregate(_per_seed(rows, len(cases)), spec)

@@ -144,12 +144,16 @@ def stopping_early(sc: Scenario, criterion: Criterion) -> Scenario:
     the metrics' post-processing window (sim.metrics.full_unloading_window)."""
     if criterion.metric not in FAILS_WHEN_UNLOADED or criterion.limit >= 1.0:
         return sc
-    return sc.model_copy(update={"solver": sc.solver.model_copy(update={"stop_at_full_unloading": True})})
+    return _full_unloading_stop(sc, True)
 
 
 def without_early_stop(sc: Scenario) -> Scenario:
     """The scenario run to its end even through a complete unloading."""
-    return sc.model_copy(update={"solver": sc.solver.model_copy(update={"stop_at_full_unloading": False})})
+    return _full_unloading_stop(sc, False)
+
+
+def _full_unloading_stop(sc: Scenario, on: bool) -> Scenario:
+    return sc.model_copy(update={"solver": sc.solver.model_copy(update={"stop_at_full_unloading": on})})
 
 
 def with_speed(sc: Scenario, speed: float) -> Scenario:

@@ -204,21 +204,23 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
     speed, wind, hc = sc.speed, sc.wind, v.carbody.cg_height
     coords, start_of_step = ot.Coordinates, exu.ConfigurationType.StartOfStep
 
+    rails_time = [None]  # the time rails.now was last set for [s]
+
     def prestep(mbs, t):
         # the state read here is the last converged one, at the start of the step that ends at t:
-        # the checks compare it with the rails at that time, the contact gets the rails at t
+        # the checks compare it with the rails at that time (those the previous call set, unless the
+        # step was retried), the contact gets the rails at t
         t_state = mbs.systemData.GetTime(start_of_step) if t > 0.0 else 0.0
         qs = np.array([mbs.GetNodeOutput(n, coords) for n in ws_nodes])
-        if not np.all(np.isfinite(qs)):
-            built.status["stop"] = ("diverged", f"non-finite wheelset state at t = {t_state:.3f} s")
-            return False
+        at_state = rails.now.copy() if rails_time[0] == t_state else irr.at(route_x0 + speed * t_state)[0]
         vals, slopes = irr.at(route_x0 + speed * t)
         rails.now[:] = vals
         rails.rate[:] = slopes * speed
+        rails_time[0] = t
         heading = 0.0  # of the track at the car body since the approach [rad]
         if curve is not None:
             rails.curvature[:], heading = curve.update(layout, t)
-        stop = rules.check(t_state, qs, irr.at(route_x0 + speed * t_state)[0])
+        stop = rules.check(t_state, qs, at_state)
         if stop is not None:
             built.status["stop"] = stop
             return False

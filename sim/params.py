@@ -431,7 +431,7 @@ def apply_design(vehicle: Vehicle, design_si: dict[str, float]) -> Vehicle:
 def schema_defaults(root: type[BaseModel] = Scenario) -> dict[str, object]:
     """Every default of the scenario schema, ``{"Model.field": default}`` (JSON-able): model
     hashes cover non-default values only, so a changed default must bump MODEL_VERSION
-    (tests/test_store.py compares this with tests/data/model_defaults.json)."""
+    (tests/test_store.py compares this with tests/model_defaults.json)."""
     import json
     import typing
 

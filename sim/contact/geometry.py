@@ -38,13 +38,6 @@ class ContactTable:
     half_contact_span: float  # lateral distance track centre -> taping line [m]
     flange_height: float = 0.028  # flange tip below the taping line [m]
 
-    def interp(self, s: np.ndarray) -> dict[str, np.ndarray]:
-        """Linear interpolation of every column at shifts ``s`` [m] (clamped to the table)."""
-        return {
-            name: np.interp(s, self.shift, getattr(self, name))
-            for name in ("rise", "contact_angle", "radius_change", "lateral_offset")
-        }
-
     def grid(self) -> tuple[float, float, np.ndarray]:
         """(first shift [m], 1 / grid step [1/m], columns (5, m): rise, sin and cos of the contact
         angle, radius change, contact offset) for :func:`sim.contact.law.lookup`; the shifts are a
@@ -52,16 +45,9 @@ class ContactTable:
         ds = np.diff(self.shift)
         if not np.allclose(ds, ds[0], rtol=1e-9, atol=0.0):
             raise ValueError("contact table: lateral shifts must be a uniform grid")
-        return float(self.shift[0]), 1.0 / float(ds[0]), np.ascontiguousarray(np.stack(list(self._columns().values())))
-
-    def _columns(self) -> dict[str, np.ndarray]:
-        return {
-            "rise": self.rise,
-            "sin_delta": np.sin(self.contact_angle),
-            "cos_delta": np.cos(self.contact_angle),
-            "dr": self.radius_change,
-            "e": self.lateral_offset,
-        }
+        cols = [self.rise, np.sin(self.contact_angle), np.cos(self.contact_angle), self.radius_change,
+                self.lateral_offset]  # fmt: skip
+        return float(self.shift[0]), 1.0 / float(ds[0]), np.ascontiguousarray(np.stack(cols))
 
     def flange_contact_shift(self, angle_rad: float = 0.5) -> float:
         """Smallest positive shift [m] at which the contact angle exceeds ``angle_rad``."""
