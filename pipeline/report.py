@@ -211,7 +211,8 @@ def _verification(doc, chosen: dict | None, rob) -> None:
         "benchmark, with a 95 % Student-t confidence interval over the seeds; 'shown' means the whole interval "
         "is below zero. The scatter column is the benchmark's own standard deviation over these seeds."
     )
-    (doc.warning if "WORSE" in ver["verdict"] or n < 2 else doc.para)(text)
+    worse = any(m and m["verdict"] == "worse" for m in ver["metrics"].values())
+    (doc.warning if worse or n < 2 else doc.para)(text)
     rows = []
     for k in METRIC_KEYS:
         m = ver["metrics"].get(k)
