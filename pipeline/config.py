@@ -18,7 +18,18 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from sampling.designspace import DesignSpace, Variable
 from sampling.realisations import RobustSpec, with_track_seed
-from sim.params import DESIGN_FIELDS, TRAIN_DESIGN_FIELDS, Postprocess, Scenario, Solver, Track, Train, Vehicle, Wind
+from sim.params import (
+    DESIGN_FIELDS,
+    TRAIN_DESIGN_FIELDS,
+    Drive,
+    Postprocess,
+    Scenario,
+    Solver,
+    Track,
+    Train,
+    Vehicle,
+    Wind,
+)
 from sim.units import UnitError, factor, parse
 
 from .errors import ConfigError
@@ -73,6 +84,7 @@ class ScenarioSpec(Strict):
     solver: Solver
     postprocess: Postprocess = Postprocess()
     train: Train | None = None
+    drive: Drive | None = None
 
     @field_validator("speed", mode="before")
     @classmethod
@@ -245,15 +257,7 @@ class Experiment(Strict):
 
     def build_scenario(self) -> Scenario:
         s = self.scenario
-        return Scenario(
-            vehicle=s.vehicle,
-            track=s.track,
-            wind=s.wind,
-            speed=s.speed,
-            solver=s.solver,
-            postprocess=s.postprocess,
-            train=s.train,
-        )
+        return Scenario(**{name: getattr(s, name) for name in Scenario.model_fields})
 
     def design_space_obj(self) -> DesignSpace:
         return DesignSpace(
@@ -312,15 +316,28 @@ def parse_override(text: str) -> tuple[list[str], Any]:
 
 def _apply_override(data: dict, path: list[str], value: Any, text: str) -> None:
     """Set ``data[path] = value``, creating sections the file leaves at their defaults; a wrong
-    name is then reported by the schema as an unknown key, with its dotted path."""
-    node = data
-    for i, p in enumerate(path[:-1]):
-        if not isinstance(node, dict):
-            raise ConfigError(f"--set {text!r}: {'.'.join(path[:i])!r} is a value, not a section")
-        node = node.setdefault(p, {})
-    if not isinstance(node, dict):
-        raise ConfigError(f"--set {text!r}: {'.'.join(path[:-1])!r} is a value, not a section")
-    node[path[-1]] = value
+    name is then reported by the schema as an unknown key, with its dotted path. A number indexes
+    a list (``scenario.train.cars.1.motored=false``: the second car)."""
+    node: Any = data
+    for i, p in enumerate(path):
+        last = i == len(path) - 1
+        where = ".".join(path[:i]) or "the config"
+        if isinstance(node, list):
+            if not p.isdigit() or int(p) >= len(node):
+                raise ConfigError(
+                    f"--set {text!r}: {where!r} is a list of {len(node)}; index it with 0..{len(node) - 1}"
+                )
+            if last:
+                node[int(p)] = value
+            else:
+                node = node[int(p)]
+        elif isinstance(node, dict):
+            if last:
+                node[p] = value
+            else:
+                node = node.setdefault(p, {})
+        else:
+            raise ConfigError(f"--set {text!r}: {where!r} is a value, not a section")
 
 
 def _deep_merge(base: dict, top: dict) -> dict:

@@ -38,12 +38,16 @@ def write_history(hist: dict, path: Path) -> Path:
     import pandas as pd
 
     cols = {"t_s": hist["t"]}
+    if "train_speed" in hist:
+        cols["train_speed_km_h"] = np.asarray(hist["train_speed"]) * 3.6
     cars = list(hist.get("carbody_per_car") or ["car"])
     for w in range(len(hist["P"])):
         car = f"{cars[w // 8]}_" if len(cars) > 1 else ""
         name = f"{car}ws{w % 8 // 2 + 1}{'LR'[w % 2]}"
         cols[f"P_{name}_kN"] = hist["P"][w] / 1e3
         cols[f"Q_{name}_kN"] = hist["Q"][w] / 1e3
+        if "X" in hist:  # longitudinal (tread) force, forward positive
+            cols[f"X_{name}_kN"] = hist["X"][w] / 1e3
     cols["carbody_lateral_acceleration_m_s2"] = hist["carbody_lateral_acceleration"]
     cols["carbody_roll_rad"] = hist["carbody_roll"]
     if len(cars) > 1:  # every car body: lateral acceleration, roll/pitch/yaw angles, longitudinal position

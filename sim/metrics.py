@@ -43,28 +43,32 @@ LOWER_IS_WORSE = frozenset({"nadal_margin"})
 WHEEL_NAMES = [f"wheelset {i + 1} {side}" for i in range(4) for side in ("left", "right")]
 
 
-def wheel_forces(built, t: np.ndarray, q: np.ndarray, qd: np.ndarray) -> dict[str, np.ndarray]:
-    """P (vertical) and Q (lateral) of every wheel [N], (8, nt), wheel order ws1 L, ws1 R, …,
-    from the contact law and kinematics the solver integrated (sim.contact.law.wheel_on_rail).
+def wheel_forces(built, t: np.ndarray, q: np.ndarray, qd: np.ndarray, spind: np.ndarray | None = None) -> dict:
+    """P (vertical), Q (lateral) and X (longitudinal) force of every wheel [N], (2n, nt), wheel
+    order ws1 L, ws1 R, …, from the contact law and kinematics the solver integrated
+    (sim.contact.law.wheel_on_rail), along the train's reference motion.
 
-    t: (nt,) [s]; q, qd: (4, nt, 6) wheelset coordinates and velocities (x, y, z, rx, ry, rz).
+    t: (nt,) [s]; q, qd: (n, nt, 6) wheelset coordinates and velocities (x, y, z, rx, ry, rz);
+    spind: (n, nt) spin rates beyond V/r0 [rad/s] when the wheelsets spin freely (a drive).
     """
-    sc = built.scenario
     n = q.shape[0]
     now = np.zeros((n, 4, t.size))
     rate = np.zeros((n, 4, t.size))
     curv = np.zeros((n, t.size))
+    run = built.motion.distance(t)
+    speed = np.broadcast_to(built.motion.speed(t), t.shape).astype(float)
     for i in range(n):
-        x = built.route_x0[i] + sc.speed * t
+        x = built.route_x0[i] + run
         now[i], slopes = built.irregularity.at(x)
-        rate[i] = sc.speed * slopes
+        rate[i] = speed * slopes
         curv[i] = built.layout.at(x)["curvature"]
     shift0, inv_ds, cols = built.table.grid()
-    P, Q = wheel_forces_series(
-        np.ascontiguousarray(q), np.ascontiguousarray(qd), now, rate, curv, built.constants.vector(), built.drop,
-        shift0, inv_ds, cols,
+    spind = np.zeros((n, t.size)) if spind is None else np.ascontiguousarray(spind)
+    P, Q, X = wheel_forces_series(
+        np.ascontiguousarray(q), np.ascontiguousarray(qd), spind, speed, now, rate, curv, built.constants.vector(),
+        built.drop, shift0, inv_ds, cols,
     )  # fmt: skip
-    return {"P": P, "Q": Q}
+    return {"P": P, "Q": Q, "X": X}
 
 
 def _process(x: np.ndarray, t: np.ndarray, pp, fs_out: float, speed: float) -> tuple[np.ndarray, np.ndarray]:

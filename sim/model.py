@@ -4,9 +4,10 @@
 bogie frames, four wheelsets; 6-DOF rigid, Tait–Bryan Rxyz nodes; sim/parts/bodies.py), its
 primary and secondary suspension (sim/parts/suspension.py), the wheel–rail contact of every
 wheelset in one element (sim/parts/contact.py, the law in sim/contact/law.py), the track frames
-of a curve (sim/parts/frames.py), the wind load on the car body (sim/wind.py) and the rules that
-end a run early (sim/parts/monitor.py). A pre-step function feeds the rails' irregularity and
-the curve's geometry in and applies the loads.
+of a curve (sim/parts/frames.py), the wind load on the car body (sim/wind.py), traction or
+braking with the train's reference motion (sim/motion.py) and the rules that end a run early
+(sim/parts/monitor.py). A pre-step function feeds the rails' irregularity and the curve's
+geometry in and applies the loads.
 
 Frame: x forward, y left, z up, origin at rail top on the track centre line below the car
 body centre. Wheelsets are numbered from the front (0..3); wheels L then R.
@@ -25,15 +26,17 @@ from .contact.geometry import ContactTable, tabulate
 from .contact.hertz import hertz_contact, kalker_coefficients
 from .contact.law import ContactConstants
 from .contact.profiles import load_profile
+from .motion import Motion, reference_motion, tread_forces
 from .params import Scenario
 from .parts.bodies import add_car, static_wheel_load
-from .parts.contact import RailInputs, add_contact, add_linear_contact, lock_pitch
+from .parts.contact import RailInputs, add_contact, add_linear_contact, add_spin, lock_pitch
 from .parts.couplings import add_coupling
 from .parts.frames import TrackFrames
 from .parts.links import Links
 from .parts.monitor import StopRules
 from .parts.suspension import add_primary, add_secondary
 from .track import Irregularity, Layout, layout_geometry, realise
+from .units import GRAVITY
 from .wind import loads_at
 
 
@@ -57,6 +60,8 @@ class Built:
     bogie_nodes: list[int]
     car_names: list[str]  # from the front; wheelsets 4i..4i+3 belong to car i
     sensors: dict[str, list[int]]
+    motion: Motion  # the train's reference motion along the track
+    spin_nodes: list[int]  # one per wheelset with a drive, else none
     status: dict = field(default_factory=lambda: {"stop": None})
     keep_alive: list = field(default_factory=list)
 
@@ -146,11 +151,23 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
     ws_nodes = [n for _, n in wheelsets]
     ws_x = np.concatenate([car.ws_x for car in cars])
     lock_pitch(mbs, ws_nodes)
-    rails = RailInputs.zeros(len(ws_nodes))
+    rails = RailInputs.zeros(len(ws_nodes), sc.speed)
+    motion = reference_motion(sc)
+    drive = sc.drive is not None
+    if drive and floor:
+        raise ValueError("the benchmark floor has no drive: build it without scenario.drive")
+    spin_nodes, spin_loads, bogie_torques = [], [], []
+    f_tread = tread_forces(sc)  # [N] per wheelset, times the drive factor
+    if drive:  # free spins driven/braked at the treads; the bogie frames take the reaction torques
+        spin_nodes, spin_loads = add_spin(mbs, v.wheelset.inertia_yy, f_tread, r0)
+        for car in cars:
+            for b, _ in car.bogies:
+                mb = mbs.AddMarker(MarkerBodyRigid(bodyNumber=b, localPosition=[0.0, 0.0, 0.0]))
+                bogie_torques.append(mbs.AddLoad(LoadTorqueVector(markerNumber=mb, loadVector=[0.0, 0.0, 0.0])))
     if floor:
         add_linear_contact(mbs, wheelsets, ws_x, r0, table, k, wheel_load, drop)
     else:
-        keep += add_contact(mbs, ws_nodes, table, k, drop, rails)
+        keep += add_contact(mbs, ws_nodes, table, k, drop, rails, spin=spin_nodes)
 
     # --- wind loads on each car-body centre
     wind_loads = []
@@ -165,7 +182,7 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
 
     # --- track irregularity and layout along the route
     route_x0 = ws_x - ws_x.min()
-    length = route_x0.max() + sc.speed * sc.solver.end_time + 50.0
+    length = route_x0.max() + float(motion.distance(sc.solver.end_time)) + 50.0
     irr = realise(
         sc.track.irregularity,
         length,
@@ -181,13 +198,15 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
         cb_route0 = car.frames[0].x - float(ws_x.min())  # route position of the car-body centre at t = 0 [m]
         gust = w.history
         gust_starts.append(
-            None if gust.start_position is None else (gust.start_position + route_x0.max() - cb_route0) / sc.speed
+            None
+            if gust.start_position is None
+            else motion.time_at(gust.start_position + route_x0.max() - cb_route0, sc.solver.end_time)
         )
     frames = [f for car in cars for f in car.frames]
     ws_frames = np.array([car.frame_index("wheelset", i) for car in cars for i in range(4)])
     cb_frames = [car.frame_index("carbody") for car in cars]
     curve = (
-        TrackFrames(mbs, frames, links.items, float(ws_x.min()), sc.speed, ws_frames, cb_frames)
+        TrackFrames(mbs, frames, links.items, float(ws_x.min()), motion, ws_frames, cb_frames)
         if not layout.straight
         else None
     )
@@ -202,6 +221,10 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
         sensors["ws_v"].append(
             mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True, outputVariableType=ot.Coordinates_t))
         )
+    sensors["spin_v"] = [
+        mbs.AddSensor(SensorNode(nodeNumber=n, storeInternal=True, outputVariableType=ot.Coordinates_t))
+        for n in spin_nodes
+    ]
     sensors["cb_q"] = [
         mbs.AddSensor(SensorNode(nodeNumber=car.carbody[1], storeInternal=True, outputVariableType=ot.Coordinates))
         for car in cars
@@ -228,10 +251,16 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
         bogie_nodes=[n for car in cars for _, n in car.bogies],
         car_names=[name for name, _ in car_specs],
         sensors=sensors,
+        motion=motion,
+        spin_nodes=spin_nodes,
         keep_alive=keep,
     )
-    rules = StopRules(sc, table, drop, len(ws_nodes), car_names=built.car_names)
-    speed, hc = sc.speed, v.carbody.cg_height
+    slowest = float(min(motion.speed(0.0), motion.speed(sc.solver.end_time)))
+    rules = StopRules(sc, table, drop, len(ws_nodes), car_names=built.car_names, speed=slowest)
+    hc = v.carbody.cg_height
+    inertia_spin = v.wheelset.inertia_yy
+    mass_loads = [f.gravity_load for f in frames]
+    last_accel = [0.0]
     coords, start_of_step = ot.Coordinates, exu.ConfigurationType.StartOfStep
 
     rails_time = [None]  # the time rails.now was last set for [s]
@@ -243,11 +272,15 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
         # step was retried), the contact gets the rails at t
         t_state = mbs.systemData.GetTime(start_of_step) if t > 0.0 else 0.0
         qs = np.array([mbs.GetNodeOutput(n, coords) for n in ws_nodes])
-        at_state = rails.now.copy() if rails_time[0] == t_state else irr.at(route_x0 + speed * t_state)[0]
-        vals, slopes = irr.at(route_x0 + speed * t)
+        at_state = rails.now.copy() if rails_time[0] == t_state else irr.at(route_x0 + motion.distance(t_state))[0]
+        speed = float(motion.speed(t))
+        vals, slopes = irr.at(route_x0 + motion.distance(t))
         rails.now[:] = vals
         rails.rate[:] = slopes * speed
+        rails.speed[0] = speed
         rails_time[0] = t
+        if drive:
+            drive_loads(mbs, t)
         headings = no_turn  # of the track at each car body since the approach [rad]
         if curve is not None:
             rails.curvature[:], headings = curve.update(layout, t)
@@ -260,6 +293,20 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
             mbs.SetLoadParameter(load_f, "loadVector", f.tolist())
             mbs.SetLoadParameter(load_m, "loadVector", m.tolist())
         return True
+
+    def drive_loads(mbs, t):
+        # tread torques on the spins (less their share of the frame's acceleration), the reaction
+        # on each bogie frame, and the frame's d'Alembert force on every body
+        a = float(motion.acceleration(t))
+        torque = f_tread * float(motion.factor(t)) * r0
+        for load, tq in zip(spin_loads, torque, strict=True):
+            mbs.SetLoadParameter(load, "load", float(tq - inertia_spin * a / r0))
+        for j, load in enumerate(bogie_torques):
+            mbs.SetLoadParameter(load, "loadVector", [0.0, -float(torque[2 * j] + torque[2 * j + 1]), 0.0])
+        if a != last_accel[0]:
+            for load in mass_loads:
+                mbs.SetLoadParameter(load, "loadVector", [-a, 0.0, -GRAVITY])
+            last_accel[0] = a
 
     mbs.SetPreStepUserFunction(prestep)
     built.keep_alive.append(prestep)

@@ -465,6 +465,7 @@ class TrainCar(Strict):
 
     name: str = Field(min_length=1)
     wind: Wind | None = None
+    motored: bool = Field(True, description="its wheelsets take the traction force of scenario.drive")
 
 
 class Train(Strict):
@@ -485,6 +486,26 @@ class Train(Strict):
         return self
 
 
+MIN_DRIVE_SPEED = 5.0  # [m/s]: creepages divide by the speed; a drive may not slow the train below it
+
+
+class Drive(Strict):
+    """Traction or braking (Jia et al. 2023: constant forces at the wheel treads), applied from
+    ``start_time``, rising linearly over ``ramp_time``. With a drive the train speed is no longer
+    constant: ``scenario.speed`` is the speed at t = 0, every wheelset spins freely (its own
+    degree of freedom, driven or braked through the treads' creep forces) and the track frame
+    follows the train's reference motion (sim/motion.py)."""
+
+    mode: Literal["traction", "braking"]
+    force: Force = Field(
+        gt=0,
+        description="traction: tread force on each motored wheelset [N]; braking: total over the train, "
+        "spread evenly over all its wheelsets [N]",
+    )
+    start_time: Time = Field("0 s", ge=0)
+    ramp_time: Time = Field("0 s", ge=0)
+
+
 class Scenario(Strict):
     """Everything that determines one simulation except the design vector."""
 
@@ -495,6 +516,26 @@ class Scenario(Strict):
     solver: Solver
     postprocess: Postprocess = Postprocess()
     train: Train | None = Field(None, description="a train of cars; default: one car")
+    drive: Drive | None = Field(None, description="traction or braking; default: constant speed")
+
+    @model_validator(mode="after")
+    def _keeps_rolling(self):
+        if self.drive is not None:
+            from .motion import reference_motion  # sim.motion reads the scenario's masses
+
+            end = reference_motion(self).speed(self.solver.end_time)
+            if end < MIN_DRIVE_SPEED:
+                raise ValueError(
+                    f"drive: {self.drive.mode} with {self.drive.force / 1e3:g} kN from {self.speed * 3.6:.0f} km/h "
+                    f"would slow the train to {end * 3.6:.0f} km/h by t = {self.solver.end_time:g} s; the contact "
+                    f"law needs it rolling (at least {MIN_DRIVE_SPEED * 3.6:.0f} km/h): shorten solver.end_time "
+                    "or lower the force"
+                )
+        return self
+
+    def motored(self) -> list[bool]:
+        """Whether each car (from the front) takes traction; one car without a train is motored."""
+        return [True] if self.train is None else [c.motored for c in self.train.cars]
 
     def cars(self) -> list[tuple[str, Wind]]:
         """(name, wind) of every car from the front; one car named 'car' without a train."""

@@ -72,6 +72,18 @@ def _locate(locations: dict, built, car: int = 0) -> None:
         loc["segment"] = built.layout.segment(pos + lead)
 
 
+def _mean_speed(built, t: np.ndarray) -> float:
+    """Mean reference speed over the run [m/s] (the metrics' windows in metres use it)."""
+    mo = built.motion
+    return mo.v0 if mo.constant or t[-1] <= 0.0 else float(mo.distance(t[-1]) / t[-1])
+
+
+def train_speed(built, t: np.ndarray, qd: np.ndarray) -> np.ndarray:
+    """The train's speed [m/s] at ``t``: the reference motion's plus the wheelsets' mean
+    longitudinal velocity in its frame (``qd`` (n, nt, 6))."""
+    return built.motion.speed(t) + qd[:, :, 0].mean(axis=0)
+
+
 def _metrics(built, sc: Scenario, forces: dict, t: np.ndarray, q: np.ndarray) -> dict:
     """The metrics of every car (wheels 8i..8i+7, wheelsets 4i..4i+3) and, for a train, the worst
     over its cars with ``max_location`` naming the car, and ``per_car``: {name: {metric: value}}."""
@@ -84,7 +96,7 @@ def _metrics(built, sc: Scenario, forces: dict, t: np.ndarray, q: np.ndarray) ->
             static_wheel_load=built.static_wheel_load,
             pp=sc.postprocess,
             output_rate=sc.solver.output_rate,
-            speed=sc.speed,
+            speed=_mean_speed(built, t),
             yaw=q[4 * i : 4 * i + 4, :, 6],
             flange_angle=float(built.table.contact_angle.max()),
             friction=sc.track.friction,
@@ -115,9 +127,9 @@ def simulate(scenario: Scenario, design_si: dict[str, float] | None = None, *, h
     """Simulate ``scenario`` with the design variables ``design_si`` (SI units).
 
     Returns a JSON-serialisable dict: status, reason, metrics, max_location,
-    simulated_time_s, wall_time_s, model_hash; with ``history`` also ``history`` (arrays at
-    the output rate: t [s], P and Q of every wheel [N], carbody lateral acceleration
-    [m/s²] and roll [rad]).
+    simulated_time_s, wall_time_s, model_hash, and with a drive ``train_speed_kmh`` (start, end);
+    with ``history`` also ``history`` (arrays at the output rate: t [s], the train's speed [m/s],
+    P and Q of every wheel [N], carbody lateral acceleration [m/s²] and roll [rad]).
     """
     from .model import build, solver_settings  # exudyn-heavy import kept local
 
@@ -158,7 +170,8 @@ def simulate(scenario: Scenario, design_si: dict[str, float] | None = None, *, h
             stop = ("solver_failed", "exudyn SolveDynamic reported failure")
         if stop is None and out["simulated_time_s"] < sc.solver.end_time - 2 * sc.solver.step:
             stop = ("solver_failed", f"stopped at t = {out['simulated_time_s']:.3f} s")
-        forces = wheel_forces(built, t, q[:, :, 1:], qd[:, :, 1:])
+        spind = _stored(mbs, built.sensors["spin_v"])[:, :, 1] if built.spin_nodes else None
+        forces = wheel_forces(built, t, q[:, :, 1:], qd[:, :, 1:], spind)
         if stop is None and not np.all(np.isfinite(forces["P"])):
             stop = ("diverged", "non-finite wheel forces")
         if stop is None and np.nanmax(np.abs(forces["P"])) > 50 * built.static_wheel_load:
@@ -172,6 +185,9 @@ def simulate(scenario: Scenario, design_si: dict[str, float] | None = None, *, h
             if t.size > 10:
                 out.update(_metrics(built, sc, forces, t, q))
         out["static_wheel_load_kN"] = built.static_wheel_load / 1e3
+        v_train = train_speed(built, t, qd[:, :, 1:]) if t.size else np.array([sc.speed])
+        if sc.drive is not None and t.size > 1:
+            out["train_speed_kmh"] = {"start": float(v_train[0] * 3.6), "end": float(v_train[-1] * 3.6)}
         if history:
             cb_qs = _stored(mbs, built.sensors["cb_q"])
             cb_as = _stored(mbs, built.sensors["cb_a"])
@@ -180,8 +196,10 @@ def simulate(scenario: Scenario, design_si: dict[str, float] | None = None, *, h
             idx = np.clip(np.searchsorted(t, t_out), 0, t.size - 1)
             out["history"] = {
                 "t": t[idx],
+                "train_speed": np.broadcast_to(v_train, t.shape)[idx],
                 "P": forces["P"][:, idx],
                 "Q": forces["Q"][:, idx],
+                "X": forces["X"][:, idx],
                 "carbody_lateral_acceleration": cb_a[idx, 2],
                 "carbody_roll": cb_q[idx, 4],
                 "carbody_lateral": cb_q[idx, 2],

@@ -10,8 +10,9 @@ Normal: Hertz N = C_H·δn^1.5 + damping, never negative (the wheel may lift off
 Tangential: Kalker's linear theory with creep coefficients scaled by the contact area
 (ab ∝ N^(2/3) ∝ δn), saturated by Shen–Hedrick–Elkins (1983):
 F = μN(x − x²/3 + x³/27) for x = F'/(μN) ≤ 3, else μN. Spin moment is neglected.
-Creepages (track-following frame, wheel spin fixed at V/r0):
-ξx = (ẋ − σ b ψ̇ − V Δr/r0)/V − σ b κ, ξy = (ẏ − ẏ_rail + r φ̇ − Vψ)/(V cos δ),
+Creepages (track-following frame, wheel spin V/r0 + θ̇: θ̇ the spin's own rate when the
+wheelsets spin freely under a drive, else 0):
+ξx = (ẋ − σ b ψ̇ − V Δr/r0 − r θ̇)/V − σ b κ, ξy = (ẏ − ẏ_rail + r φ̇ − Vψ)/(V cos δ),
 φ = (ψ̇ cos δ − σ V sin δ/r0)/V + κ cos δ; κ [1/m] is the track curvature (positive to the
 left): on a curve the frame turns at Vκ, so the outer wheel travels farther than the inner.
 
@@ -51,12 +52,14 @@ class ContactConstants:
 
 
 @njit(cache=True)
-def wheel_kernel(sigma, c, z, roll, yaw, xd, yd, zd, rolld, yawd, rise, sin_d, cos_d, dr, e, rz, rzd, ryd, kappa):
+def wheel_kernel(
+    sigma, c, z, roll, yaw, xd, yd, zd, rolld, yawd, spind, rise, sin_d, cos_d, dr, e, rz, rzd, ryd, kappa
+):
     """Force and moment on the wheelset from one wheel: (Fx, Fy, Fz, Mx, My, Mz, N).
 
     ``c``: :meth:`ContactConstants.vector`; wheelset z (from nominal), roll, yaw and the rates
-    xd, yd, zd, rolld, yawd (track frame, SI); geometry at the current shift; this rail's
-    irregularity rz, its rates rzd, ryd and the track curvature kappa [1/m]."""
+    xd, yd, zd, rolld, yawd and the spin rate beyond V/r0 spind (track frame, SI); geometry at the
+    current shift; this rail's irregularity rz, its rates rzd, ryd and the track curvature kappa [1/m]."""
     V, r0, half, c_hertz, damping, depth, mu, G, ab_per_delta, c11, c22, c23 = (
         c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10], c[11],
     )  # fmt: skip
@@ -72,7 +75,7 @@ def wheel_kernel(sigma, c, z, roll, yaw, xd, yd, zd, rolld, yawd, rise, sin_d, c
     if n < 0.0:
         n = 0.0
     r = r0 + dr
-    xi_x = (xd - sigma * b * yawd - V * dr / r0) / V - sigma * b * kappa
+    xi_x = (xd - sigma * b * yawd - V * dr / r0 - r * spind) / V - sigma * b * kappa
     xi_y = (yd - ryd + r * rolld - V * yaw) / (V * cos_d)
     spin = (yawd * cos_d - sigma * V * sin_d / r0) / V + kappa * cos_d
     ab = ab_per_delta * dnp
@@ -119,21 +122,24 @@ def lookup(s, shift0, inv_ds, cols):
 
 
 @njit(cache=True)
-def wheel_on_rail(sigma, c, drop, q, v, ry, rz, ryd, rzd, kappa, shift0, inv_ds, cols):
+def wheel_on_rail(sigma, c, drop, q, v, spind, ry, rz, ryd, rzd, kappa, shift0, inv_ds, cols):
     """One wheel of a wheelset with coordinates ``q`` and velocities ``v`` (6,: x, y, z, roll,
-    pitch, yaw; z from the reference at rest, which lies ``drop`` [m] below nominal) on its rail
+    pitch, yaw; z from the reference at rest, which lies ``drop`` [m] below nominal) and spin rate
+    beyond V/r0 ``spind`` [rad/s] on its rail
     (lateral ry, vertical rz irregularity [m], their rates, curvature [1/m]): the kernel's tuple."""
     rise, sin_d, cos_d, dr, e = lookup(sigma * (q[1] - ry), shift0, inv_ds, cols)
     return wheel_kernel(
-        sigma, c, q[2] - drop, q[3], q[5], v[0], v[1], v[2], v[3], v[5], rise, sin_d, cos_d, dr, e, rz, rzd, ryd, kappa
-    )
+        sigma, c, q[2] - drop, q[3], q[5], v[0], v[1], v[2], v[3], v[5], spind, rise, sin_d, cos_d, dr, e, rz, rzd,
+        ryd, kappa,
+    )  # fmt: skip
 
 
 @njit(cache=True)
-def wheelset_generalised(c, drop, q, v, now, rate, kappa, shift0, inv_ds, cols, out):
+def wheelset_generalised(c, drop, q, v, spind, now, rate, kappa, shift0, inv_ds, cols, out):
     """Generalised forces of both wheels on the wheelset's six Tait–Bryan (Rxyz) coordinates into
-    ``out`` (6,): forces summed, moments mapped by G^T (pitch ≈ 0). ``now``, ``rate`` (4,): left y,
-    right y, left z, right z of the rails and their rates."""
+    ``out`` (6,): forces summed, moments mapped by G^T (pitch ≈ 0); out[4], the moment about the
+    axle, is what drives the spin. ``now``, ``rate`` (4,): left y, right y, left z, right z of the
+    rails and their rates; ``spind`` the spin rate beyond V/r0 [rad/s]."""
     for k in range(6):
         out[k] = 0.0
     my = 0.0
@@ -141,7 +147,7 @@ def wheelset_generalised(c, drop, q, v, now, rate, kappa, shift0, inv_ds, cols, 
     for si in range(2):
         sigma = 1.0 - 2.0 * si
         fx, fy, fz, mx, m_y, m_z, n = wheel_on_rail(
-            sigma, c, drop, q, v, now[si], now[2 + si], rate[si], rate[2 + si], kappa, shift0, inv_ds, cols
+            sigma, c, drop, q, v, spind, now[si], now[2 + si], rate[si], rate[2 + si], kappa, shift0, inv_ds, cols
         )
         out[0] += fx
         out[1] += fy
@@ -155,76 +161,108 @@ def wheelset_generalised(c, drop, q, v, now, rate, kappa, shift0, inv_ds, cols, 
 
 
 @njit(cache=True)
+def _wheelset_vector(c, drop, q, v, i, n, spin, now, rate, curv, shift0, inv_ds, cols, buf, out):
+    """Wheelset i's generalised forces into ``out`` (7,): its six coordinates, then its spin
+    (the moment about the axle; the body's pitch, locked, gets none when the spin is free)."""
+    o = 6 * i
+    spind = v[6 * n + i] if spin else 0.0
+    wheelset_generalised(
+        c, drop, q[o : o + 6], v[o : o + 6], spind, now[:, i], rate[:, i], curv[i], shift0, inv_ds, cols, buf
+    )
+    for k in range(6):
+        out[k] = buf[k]
+    out[6] = buf[4]
+    if spin:
+        out[4] = 0.0
+
+
+@njit(cache=True)
 def contact_forces(q, v, now, rate, curv, c, drop, shift0, inv_ds, cols):
-    """Generalised contact forces (6n,) on n wheelsets' coordinates ``q``, ``v`` (6n,);
-    ``now``, ``rate`` (4, n) the rails at each wheelset, ``curv`` (n,) the curvature."""
+    """Generalised contact forces on n wheelsets' coordinates ``q``, ``v``: (6n,), or (7n,) with
+    the wheelsets' spin angles after their 6n coordinates; ``now``, ``rate`` (4, n) the rails at
+    each wheelset, ``curv`` (n,) the curvature."""
     n = curv.shape[0]
-    out = np.zeros(6 * n)
+    spin = q.shape[0] == 7 * n
+    out = np.zeros(q.shape[0])
     buf = np.zeros(6)
+    f = np.zeros(7)
     for i in range(n):
-        o = 6 * i
-        wheelset_generalised(
-            c, drop, q[o : o + 6], v[o : o + 6], now[:, i], rate[:, i], curv[i], shift0, inv_ds, cols, buf
-        )
-        out[o : o + 6] = buf
+        _wheelset_vector(c, drop, q, v, i, n, spin, now, rate, curv, shift0, inv_ds, cols, buf, f)
+        out[6 * i : 6 * i + 6] = f[:6]
+        if spin:
+            out[6 * n + i] = f[6]
     return out
 
 
 @njit(cache=True)
 def contact_jacobian(q, v, now, rate, curv, c, drop, shift0, inv_ds, cols, f_ode2, f_ode2_t, eps_q, eps_v):
-    """−(f_ode2 ∂F/∂q + f_ode2_t ∂F/∂v) (6n, 6n) by forward differences; each wheelset's forces
-    depend on its own 6 coordinates and 6 velocities only (block diagonal)."""
+    """−(f_ode2 ∂F/∂q + f_ode2_t ∂F/∂v) (m, m) by forward differences for m = 6n or 7n coordinates
+    (:func:`contact_forces`); each wheelset's forces depend on its own 6 coordinates, 6 velocities
+    and spin rate only (block diagonal up to the spin's placing)."""
     n = curv.shape[0]
-    J = np.zeros((6 * n, 6 * n))
-    f0 = np.zeros(6)
-    f1 = np.zeros(6)
-    qi = np.zeros(6)
-    vi = np.zeros(6)
+    spin = q.shape[0] == 7 * n
+    m = q.shape[0]
+    J = np.zeros((m, m))
+    f0 = np.zeros(7)
+    f1 = np.zeros(7)
+    buf = np.zeros(6)
+    qq = q.copy()
+    vv = v.copy()
+    idx = np.zeros(7, dtype=np.int64)
+    nk = 7 if spin else 6
     for i in range(n):
-        o = 6 * i
-        qi[:] = q[o : o + 6]
-        vi[:] = v[o : o + 6]
-        wheelset_generalised(c, drop, qi, vi, now[:, i], rate[:, i], curv[i], shift0, inv_ds, cols, f0)
-        for j in range(6):
-            qi[j] += eps_q[j]
-            wheelset_generalised(c, drop, qi, vi, now[:, i], rate[:, i], curv[i], shift0, inv_ds, cols, f1)
-            qi[j] -= eps_q[j]
-            for r in range(6):
-                J[o + r, o + j] -= f_ode2 * (f1[r] - f0[r]) / eps_q[j]
-            vi[j] += eps_v[j]
-            wheelset_generalised(c, drop, qi, vi, now[:, i], rate[:, i], curv[i], shift0, inv_ds, cols, f1)
-            vi[j] -= eps_v[j]
-            for r in range(6):
-                J[o + r, o + j] -= f_ode2_t * (f1[r] - f0[r]) / eps_v[j]
+        for k in range(6):
+            idx[k] = 6 * i + k
+        idx[6] = 6 * n + i
+        _wheelset_vector(c, drop, qq, vv, i, n, spin, now, rate, curv, shift0, inv_ds, cols, buf, f0)
+        for jj in range(nk):
+            j = idx[jj]
+            if jj < 6:  # the spin angle itself enters no force
+                qq[j] += eps_q[jj]
+                _wheelset_vector(c, drop, qq, vv, i, n, spin, now, rate, curv, shift0, inv_ds, cols, buf, f1)
+                qq[j] -= eps_q[jj]
+                for r in range(nk):
+                    J[idx[r], j] -= f_ode2 * (f1[r] - f0[r]) / eps_q[jj]
+            vv[j] += eps_v[jj]
+            _wheelset_vector(c, drop, qq, vv, i, n, spin, now, rate, curv, shift0, inv_ds, cols, buf, f1)
+            vv[j] -= eps_v[jj]
+            for r in range(nk):
+                J[idx[r], j] -= f_ode2_t * (f1[r] - f0[r]) / eps_v[jj]
     return J
 
 
 @njit(cache=True)
-def wheel_forces_series(q, v, now, rate, curv, c, drop, shift0, inv_ds, cols):
-    """Vertical P and lateral Q [N] (2n, nt) of every wheel (ws1 L, ws1 R, …) over a history:
-    ``q``, ``v`` (n, nt, 6); ``now``, ``rate`` (n, 4, nt); ``curv`` (n, nt)."""
+def wheel_forces_series(q, v, spind, speed, now, rate, curv, c, drop, shift0, inv_ds, cols):
+    """Vertical P, lateral Q and longitudinal X [N] (2n, nt) of every wheel (ws1 L, ws1 R, …) over
+    a history: ``q``, ``v`` (n, nt, 6); ``spind`` (n, nt) spin rates beyond V/r0 [rad/s];
+    ``speed`` (nt,) the reference speed [m/s]; ``now``, ``rate`` (n, 4, nt); ``curv`` (n, nt)."""
     n, nt = q.shape[0], q.shape[1]
     P = np.zeros((2 * n, nt))
     Q = np.zeros((2 * n, nt))
-    for i in range(n):
-        for t in range(nt):
+    X = np.zeros((2 * n, nt))
+    ct = c.copy()
+    for t in range(nt):
+        ct[0] = speed[t]
+        for i in range(n):
             for si in range(2):
                 sigma = 1.0 - 2.0 * si
                 fx, fy, fz, mx, my, mz, nn = wheel_on_rail(
-                    sigma, c, drop, q[i, t], v[i, t], now[i, si, t], now[i, 2 + si, t], rate[i, si, t],
+                    sigma, ct, drop, q[i, t], v[i, t], spind[i, t], now[i, si, t], now[i, 2 + si, t], rate[i, si, t],
                     rate[i, 2 + si, t], curv[i, t], shift0, inv_ds, cols,
                 )  # fmt: skip
                 P[2 * i + si, t] = fz
                 Q[2 * i + si, t] = fy
-    return P, Q
+                X[2 * i + si, t] = fx
+    return P, Q, X
 
 
 def wheel_force(sigma: float, k: ContactConstants, kin: dict, geo: dict, rail: dict) -> dict:
-    """The kernel on named values (floats): kin xd, z, roll, yaw, yd, zd, rolld, yawd; geo rise,
+    """The kernel on named values (floats): kin xd, z, roll, yaw, yd, zd, rolld, yawd, optional
+    spind; geo rise,
     sin_delta, cos_delta, dr, e; rail z, zd, yd and optional kappa. Returns Fx … Mz, N."""
     out = wheel_kernel(
         float(sigma), k.vector(), kin["z"], kin["roll"], kin["yaw"], kin["xd"], kin["yd"], kin["zd"], kin["rolld"],
-        kin["yawd"], geo["rise"], geo["sin_delta"], geo["cos_delta"], geo["dr"], geo["e"], rail["z"], rail["zd"],
-        rail["yd"], rail.get("kappa", 0.0),
+        kin["yawd"], kin.get("spind", 0.0), geo["rise"], geo["sin_delta"], geo["cos_delta"], geo["dr"], geo["e"],
+        rail["z"], rail["zd"], rail["yd"], rail.get("kappa", 0.0),
     )  # fmt: skip
     return dict(zip(("Fx", "Fy", "Fz", "Mx", "My", "Mz", "N"), out, strict=True))

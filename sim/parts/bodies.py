@@ -20,12 +20,14 @@ from ..units import GRAVITY
 @dataclass(frozen=True)
 class Frame:
     """A body that moves in its own track frame: exudyn body number, mass data, model x [m],
-    height of its centre above rail [m]."""
+    height of its centre above rail [m], and its mass-proportional load (gravity; with a drive
+    also the frame's d'Alembert acceleration)."""
 
     body: int
     data: object  # sim.params.Body
     x: float
     height: float
+    gravity_load: int = -1
 
 
 @dataclass(frozen=True)
@@ -62,8 +64,10 @@ def add_car(mbs, v: Vehicle, *, drop: float, x0: float = 0.0, frame0: int = 0) -
             nodeType=exu.NodeType.RotationRxyz,
             returnDict=True,
         )
+        loads.append(b["loadNumber"])
         return b["bodyNumber"], b["nodeNumber"]
 
+    loads: list[int] = []
     hc, hb = v.carbody.cg_height, v.bogie.cg_height
     carbody = rigid(v.carbody, (x0, 0.0, hc - drop))
     xb = x0 + np.array([geo.semi_bogie_distance, -geo.semi_bogie_distance])
@@ -71,9 +75,11 @@ def add_car(mbs, v: Vehicle, *, drop: float, x0: float = 0.0, frame0: int = 0) -
     a = geo.semi_wheelbase
     ws_x = np.array([xb[0] + a, xb[0] - a, xb[1] + a, xb[1] - a])
     wheelsets = tuple(rigid(v.wheelset, (x, 0.0, r0 - drop)) for x in ws_x)
-    frames = (Frame(carbody[0], v.carbody, float(x0), hc),)
-    frames += tuple(Frame(b, v.bogie, float(x), hb) for (b, _), x in zip(bogies, xb, strict=True))
-    frames += tuple(Frame(w, v.wheelset, float(x), r0) for (w, _), x in zip(wheelsets, ws_x, strict=True))
+    frames = (Frame(carbody[0], v.carbody, float(x0), hc, loads[0]),)
+    frames += tuple(Frame(b, v.bogie, float(x), hb, ld) for (b, _), x, ld in zip(bogies, xb, loads[1:3], strict=True))
+    frames += tuple(
+        Frame(w, v.wheelset, float(x), r0, ld) for (w, _), x, ld in zip(wheelsets, ws_x, loads[3:], strict=True)
+    )
     return Car(v, carbody, bogies, wheelsets, xb, ws_x, frames, frame0)
 
 

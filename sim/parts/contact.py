@@ -4,7 +4,9 @@ The forces and the Jacobian (a forward difference, block diagonal: each wheelset
 on its own 6 coordinates and 6 velocities only) are the compiled loops of sim/contact/law.py over
 the one kernel of the law and its kinematics. The rails' irregularity at each wheelset and
 the track curvature are inputs the pre-step function writes into :class:`RailInputs`.
-Wheelset pitch is locked (no spin DOF; wheel spin fixed at V/r0).
+Wheelset pitch is locked; the wheel spin is V/r0 at constant speed, and with a drive V/r0 plus
+the rate of a spin coordinate of its own per wheelset (:func:`add_spin`), on which the drive's
+torque and the treads' creep forces act.
 """
 
 from __future__ import annotations
@@ -14,8 +16,10 @@ from dataclasses import dataclass
 import numpy as np
 from exudyn.itemInterface import (
     CoordinateConstraint,
+    LoadCoordinate,
     MarkerBodyRigid,
     MarkerNodeCoordinate,
+    NodeGenericODE2,
     NodePointGround,
     ObjectConnectorRigidBodySpringDamper,
     ObjectGenericODE2,
@@ -29,30 +33,34 @@ from ..contact.law import ContactConstants, contact_forces, contact_jacobian
 @dataclass
 class RailInputs:
     """Per step inputs of the contact, for n wheelsets: ``now`` (4, n) rails' left y, right y,
-    left z, right z [m]; ``rate`` (4, n) their time derivatives [m/s]; ``curvature`` (n,) [1/m]."""
+    left z, right z [m]; ``rate`` (4, n) their time derivatives [m/s]; ``curvature`` (n,) [1/m];
+    ``speed`` (1,) the train's reference speed [m/s]."""
 
     now: np.ndarray
     rate: np.ndarray
     curvature: np.ndarray
+    speed: np.ndarray
 
     @classmethod
-    def zeros(cls, n: int) -> RailInputs:
-        return cls(np.zeros((4, n)), np.zeros((4, n)), np.zeros(n))
+    def zeros(cls, n: int, speed: float) -> RailInputs:
+        return cls(np.zeros((4, n)), np.zeros((4, n)), np.zeros(n), np.array([float(speed)]))
 
 
 def contact_functions(table: ContactTable, k: ContactConstants, drop: float, inputs: RailInputs, n: int):
     """(force function, Jacobian function) of the generalised contact forces on n wheelsets' 6n
-    coordinates, for exudyn's ObjectGenericODE2."""
+    coordinates (7n with their spins), for exudyn's ObjectGenericODE2."""
     shift0, inv_ds, cols = table.grid()
     c = k.vector()
-    eps_q = np.array([1e-7, 1e-7, 1e-8, 1e-8, 1e-8, 1e-8])
-    eps_v = np.array([1e-5, 1e-5, 1e-5, 1e-5, 1e-5, 1e-5])
-    now, rate, curv = inputs.now, inputs.rate, inputs.curvature
+    eps_q = np.array([1e-7, 1e-7, 1e-8, 1e-8, 1e-8, 1e-8, 0.0])
+    eps_v = np.array([1e-5, 1e-5, 1e-5, 1e-5, 1e-5, 1e-5, 1e-5])
+    now, rate, curv, speed = inputs.now, inputs.rate, inputs.curvature, inputs.speed
 
     def uf(mbs, t, itemNumber, q, q_t):
+        c[0] = speed[0]
         return contact_forces(np.asarray(q), np.asarray(q_t), now, rate, curv, c, drop, shift0, inv_ds, cols)
 
     def jac(mbs, t, itemNumber, q, q_t, f_ode2, f_ode2_t):
+        c[0] = speed[0]
         return contact_jacobian(
             np.asarray(q), np.asarray(q_t), now, rate, curv, c, drop, shift0, inv_ds, cols,
             float(f_ode2), float(f_ode2_t), eps_q, eps_v,
@@ -70,13 +78,36 @@ def lock_pitch(mbs, nodes: list[int]) -> None:
         mbs.AddObject(CoordinateConstraint(markerNumbers=[gmarker, mpitch]))
 
 
-def add_contact(mbs, nodes: list[int], table: ContactTable, k: ContactConstants, drop: float, inputs: RailInputs):
-    """One ObjectGenericODE2 on the wheelset ``nodes``; returns the functions to keep alive."""
+def add_spin(mbs, inertia: float, tread_forces, r0: float) -> tuple[list[int], list[int]]:
+    """A spin coordinate θ [rad] (beyond the rolling V/r0·t) for each wheelset, with the
+    wheelset's ``inertia`` I_yy [kg·m²] and a torque load each: returns (nodes, loads)."""
+    nodes = [
+        mbs.AddNode(
+            NodeGenericODE2(
+                numberOfODE2Coordinates=1,
+                referenceCoordinates=[0.0],
+                initialCoordinates=[0.0],
+                initialCoordinates_t=[0.0],
+            )  # fmt: skip
+        )
+        for _ in tread_forces
+    ]
+    mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=np.eye(len(nodes)) * inertia))
+    markers = [mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n, coordinate=0)) for n in nodes]
+    loads = [mbs.AddLoad(LoadCoordinate(markerNumber=m, load=0.0)) for m in markers]
+    return nodes, loads
+
+
+def add_contact(
+    mbs, nodes: list[int], table: ContactTable, k: ContactConstants, drop: float, inputs: RailInputs, spin=()
+):
+    """One ObjectGenericODE2 on the wheelset ``nodes`` (and their ``spin`` nodes, if any);
+    returns the functions to keep alive."""
     uf, jac = contact_functions(table, k, drop, inputs, len(nodes))
-    m = 6 * len(nodes)
+    m = 6 * len(nodes) + len(spin)
     mbs.AddObject(
         ObjectGenericODE2(
-            nodeNumbers=list(nodes),
+            nodeNumbers=list(nodes) + list(spin),
             forceUserFunction=uf,
             jacobianUserFunction=jac,
             stiffnessMatrix=np.zeros((m, m)),

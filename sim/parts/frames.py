@@ -17,8 +17,9 @@ class TrackFrames:
 
     * on every body the inertial and gravity loads of its frame: per unit mass
       a_y = −g sin φ − V²κ cos φ, a_z = −g cos φ + V²κ sin φ (φ the track roll, κ the
-      curvature; the −g already applied is subtracted), and the yaw torque −I_zz V² dκ/dX of
-      the frame's turning rate changing along a transition;
+      curvature; the −g already applied is subtracted), and the yaw torque −I_zz d(Vκ)/dt =
+      −I_zz (V² dκ/dX + V̇ κ) of the frame's turning rate changing along a transition or with the
+      train's speed (V, V̇ of the reference motion, sim/motion.py);
     * on every connector between bodies in different frames the offset that makes its
       deflection the physical one: the versine, relative heading and relative cant of the two
       frames at the marker positions (linearised, small angles).
@@ -29,14 +30,13 @@ class TrackFrames:
     is a rotation about the centre line).
     """
 
-    def __init__(
-        self, mbs, frames: list[Frame], links: list[Link], x_rear: float, speed: float, wheelsets, carbodies=(0,)
-    ):
+    def __init__(self, mbs, frames: list[Frame], links: list[Link], x_rear: float, motion, wheelsets, carbodies=(0,)):
         """``frames``: every body (the first: the reference car body); ``x_rear``: model x of the
-        rearmost wheelset [m] (route position 0 at t = 0); ``wheelsets``: where the wheelsets are in
-        ``frames``, in the contact's order; ``carbodies``: where the car bodies are."""
+        rearmost wheelset [m] (route position 0 at t = 0); ``motion``: the train's reference motion
+        (:class:`sim.motion.Motion`); ``wheelsets``: where the wheelsets are in ``frames``, in the
+        contact's order; ``carbodies``: where the car bodies are."""
         self.mbs = mbs
-        self.speed = speed
+        self.motion = motion
         self.wheelsets = np.asarray(wheelsets)
         self.carbodies = np.asarray(carbodies)
         self.x_model = np.array([f.x for f in frames])
@@ -82,12 +82,15 @@ class TrackFrames:
     def update(self, layout: Layout, t: float) -> tuple[np.ndarray, list[float]]:
         """Set loads and offsets at time ``t`` [s]; returns the curvature at the wheelsets [1/m]
         and the track heading at each car body [rad]."""
-        g = layout.at(self.x_route0 + self.speed * t)
+        mo = self.motion
+        g = layout.at(self.x_route0 + mo.distance(t))
         k, r = g["curvature"], g["roll"]
-        v2 = self.speed**2
+        v2 = float(mo.speed(t)) ** 2
         ay = -GRAVITY * np.sin(r) - v2 * k * np.cos(r)
         az = GRAVITY * (1.0 - np.cos(r)) + v2 * k * np.sin(r)
         mz = -self.izz * v2 * g["curvature_rate"]
+        if not mo.constant:
+            mz = mz - self.izz * float(mo.acceleration(t)) * k
         mbs = self.mbs
         for i, (lf, lm) in enumerate(self.loads):
             mbs.SetLoadParameter(lf, "loadVector", [0.0, float(self.mass[i] * ay[i]), float(self.mass[i] * az[i])])

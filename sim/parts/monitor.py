@@ -20,12 +20,13 @@ from ..metrics import full_unloading_window
 
 
 class StopRules:
-    def __init__(self, sc, table: ContactTable, drop: float, n_wheelsets: int, *, car_names=None):
+    def __init__(self, sc, table: ContactTable, drop: float, n_wheelsets: int, *, car_names=None, speed=None):
+        """``speed`` [m/s]: the slowest of the run (sets the unloading window; default the scenario's)."""
         s = sc.solver
         self.s_lim = s.max_lateral_shift
         self.lift_lim = s.max_wheel_lift or table.flange_height
         self.stop_unloaded = s.stop_at_full_unloading
-        self.hold = full_unloading_window(sc.postprocess, s.output_rate, sc.speed, s.end_time)
+        self.hold = full_unloading_window(sc.postprocess, s.output_rate, speed or sc.speed, s.end_time)
         self.skip = sc.postprocess.skip_time_s  # the metrics ignore what happens before
         self.table, self.drop = table, drop
         self.half = table.half_contact_span

@@ -1,0 +1,111 @@
+"""The train's reference motion along the track, and the forces of traction and braking.
+
+Without a drive the train runs at the constant ``scenario.speed``. With one (``scenario.drive``,
+Jia et al. 2023: constant tread forces) the model's frame moves along the track with the
+reference motion of the whole train, V̇ = F(t)/M_eff, where F is the sum of the tread forces and
+M_eff the train's mass plus the wheelsets' rotary inertia I_yy/r0² (their spin accelerates with
+the train). Every body then carries the frame's d'Alembert force −m·V̇ along x and every
+wheelset's spin −I_yy·V̇/r0; the bodies' own coordinates hold what differs from the reference:
+the cars' motion against each other through the couplings, the creep of the treads. No running
+resistance is modelled (the wind loads have no drag component; rolling resistance apart from the
+creep forces is neglected).
+
+The tread force rises linearly from ``start_time`` over ``ramp_time``: f(t) = clip((t − t0)/tr, 0, 1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Motion:
+    """Reference motion: speed ``v0`` [m/s] at t = 0, acceleration ``a`` [m/s²] once the drive is
+    on, from ``t0`` [s], reached over ``tr`` [s]."""
+
+    v0: float
+    a: float = 0.0
+    t0: float = 0.0
+    tr: float = 0.0
+
+    @property
+    def constant(self) -> bool:
+        return self.a == 0.0
+
+    def factor(self, t):
+        """Drive factor f(t) in [0, 1]."""
+        tau = np.asarray(t, dtype=float) - self.t0
+        if self.tr > 0.0:
+            return np.clip(tau / self.tr, 0.0, 1.0)
+        return (tau >= 0.0).astype(float)
+
+    def acceleration(self, t):
+        """[m/s²]"""
+        return self.a * self.factor(t)
+
+    def speed(self, t):
+        """[m/s]"""
+        return self.v0 + self.a * self._f1(np.asarray(t, dtype=float) - self.t0)
+
+    def distance(self, t):
+        """Distance run since t = 0 [m]."""
+        t = np.asarray(t, dtype=float)
+        return self.v0 * t + self.a * self._f2(t - self.t0)
+
+    def time_at(self, distance: float, t_max: float) -> float:
+        """When the train has run ``distance`` [m] (searched up to ``t_max`` [s], the speed > 0)."""
+        if self.constant:
+            return distance / self.v0
+        grid = np.linspace(0.0, 2.0 * t_max + 1.0, 20001)
+        return float(np.interp(distance, self.distance(grid), grid))
+
+    def _f1(self, tau):  # ∫ f over the drive's time
+        tau = np.maximum(tau, 0.0)
+        if self.tr > 0.0:
+            return np.where(tau <= self.tr, tau * tau / (2.0 * self.tr), tau - self.tr / 2.0)
+        return tau
+
+    def _f2(self, tau):  # ∫∫ f
+        tau = np.maximum(tau, 0.0)
+        tr = self.tr
+        if tr > 0.0:
+            return np.where(tau <= tr, tau**3 / (6.0 * tr), tr * tr / 6.0 + tau * tau / 2.0 - tr * tau / 2.0)
+        return tau * tau / 2.0
+
+
+def car_mass(v) -> float:
+    """One car's mass [kg]: car body, two bogie frames, four wheelsets."""
+    return v.carbody.mass + 2 * v.bogie.mass + 4 * v.wheelset.mass
+
+
+def effective_mass(sc) -> float:
+    """Train mass plus the wheelsets' rotary inertia I_yy/r0² [kg]."""
+    v = sc.vehicle
+    n_cars = len(sc.motored())
+    return n_cars * (car_mass(v) + 4 * v.wheelset.inertia_yy / v.geometry.wheel_radius**2)
+
+
+def tread_forces(sc) -> np.ndarray:
+    """Full tread force of every wheelset from the front [N] (positive forward; times
+    :meth:`Motion.factor`): traction on the motored cars' wheelsets, braking spread evenly."""
+    motored = np.repeat(sc.motored(), 4)
+    if sc.drive is None:
+        return np.zeros(motored.size)
+    if sc.drive.mode == "traction":
+        return np.where(motored, sc.drive.force, 0.0)
+    return np.full(motored.size, -sc.drive.force / motored.size)
+
+
+def reference_motion(sc) -> Motion:
+    """The train's reference motion for ``sc`` (constant speed without a drive)."""
+    if sc.drive is None:
+        return Motion(float(sc.speed))
+    a = float(tread_forces(sc).sum()) / effective_mass(sc)
+    return Motion(float(sc.speed), a, float(sc.drive.start_time), float(sc.drive.ramp_time))
+
+
+def theoretical_acceleration(sc) -> float:
+    """Net tread force over the train's mass [m/s²], as Jia et al. state it (no rotary inertia)."""
+    return float(tread_forces(sc).sum()) / (len(sc.motored()) * car_mass(sc.vehicle))
