@@ -37,8 +37,29 @@ def combined_skeleton(results: list[tuple[object, dict]], key: str) -> dict:
         "max_location": None,
         "simulated_time_s": sum(r.get("simulated_time_s") or 0.0 for _, r in results),
         "wall_time_s": sum(r.get("wall_time_s") or 0.0 for _, r in results),
-        key: {str(name): {k: r.get(k) for k in ("status", "reason", "metrics")} for name, r in results},
+        key: {
+            str(name): {k: r.get(k) for k in ("status", "reason", "metrics", *_KEPT) if k in r or k in _ALWAYS}
+            for name, r in results
+        },
     }
+
+
+_ALWAYS = ("status", "reason", "metrics")
+_KEPT = ("per_car", "train_speed_kmh")  # a train's metrics per car, the speed at start and end under a drive
+
+
+def worst_per_car(results: list[tuple[object, dict]]) -> dict | None:
+    """A train's metrics per car, each the worst over the runs (None unless every run has them)."""
+    per = [r.get("per_car") for _, r in results]
+    if not per or any(p is None for p in per):
+        return None
+    out: dict = {}
+    for car in per[0]:
+        out[car] = {}
+        for key in per[0][car]:
+            vals = [p[car][key] for p in per if key in p.get(car, {})]
+            out[car][key] = min(vals) if key in LOWER_IS_WORSE else max(vals)
+    return out
 
 
 def combine(results: list[tuple[str, dict]]) -> dict:
@@ -60,6 +81,9 @@ def combine(results: list[tuple[str, dict]]) -> dict:
             loc["case"] = pick[1]
             where[key] = loc
         out["metrics"], out["max_location"] = metrics, where
+        per_car = worst_per_car(have)
+        if per_car is not None:
+            out["per_car"] = per_car
     return out
 
 
