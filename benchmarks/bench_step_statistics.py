@@ -8,10 +8,13 @@ compares that: the benchmark design on ``--seeds`` realisations at each of ``--s
 the config's step h and h/10), common random numbers (the same track per seed at every step).
 Per metric and coarser step it prints the mean and σ over seeds, the paired mean difference
 from the finest step, (h − h_fine)/h_fine [%], with its 95 % t interval, and that difference
-relative to the between-seed coefficient of variation at the finest step.
+relative to the between-seed coefficient of variation at the finest step. With one step and
+``--set``, it compares the overridden model with the plain one at that step (a model option checked
+the same way, e.g. ``--steps 1 --set scenario.solver.wheelset_spin=free``).
 
 Usage: python benchmarks/bench_step_statistics.py [--config configs/paper_robust.yaml]
-       [--seeds 1,...,8] [--steps 2,1,0.2 (ms)] [--set dotted.path=value] [--workers 2]
+       [--seeds 1,...,8] [--steps 2,1,0.2 (ms)] [--set dotted.path=value] [--base-set dotted.path=value]
+       [--workers 2]
        [--cache runs/step_statistics.jsonl]
 """
 
@@ -55,49 +58,55 @@ def main() -> None:
         help="override for every step but the finest (the reference), e.g. "
         "scenario.solver.relative_tolerance=1e-3: a solver setting checked the same way",
     )
+    ap.add_argument("--base-set", action="append", default=[], help="override for every variant, the reference too")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--cache", default="runs/step_statistics.jsonl")
     a = ap.parse_args()
     seeds = [int(s) for s in a.seeds.split(",")]
-    h = load(a.config).experiment.build_scenario().solver.step
+    h = load(a.config, a.base_set).experiment.build_scenario().solver.step
     steps = sorted([float(x) * 1e-3 for x in a.steps.split(",")] if a.steps else [h, h / 10], reverse=True)
+    # variants (step, overrides), the reference last: the finest step without overrides
+    base = tuple(a.base_set)
+    variants = [(x, base + tuple(a.set)) for x in steps[:-1]] + [(steps[-1], base)]
+    if len(steps) == 1:
+        if not a.set:
+            raise SystemExit("one step: give --set to compare a model option with the plain model")
+        variants = [(steps[0], base + tuple(a.set)), (steps[0], base)]
     cache = Path(a.cache)
     cache.parent.mkdir(parents=True, exist_ok=True)
 
-    def sets_for(step):
-        return tuple(a.set) if step != steps[-1] else ()
-
-    key = lambda step, seed: f"{a.config}|{step:.6g}|{seed}" + "".join(f"|{x}" for x in sets_for(step))  # noqa: E731
+    key = lambda v, seed: f"{a.config}|{v[0]:.6g}|{seed}" + "".join(f"|{x}" for x in v[1])  # noqa: E731
+    label = lambda v: f"{v[0] * 1e3:g} ms" + (" +set" if len(v[1]) > len(base) else "")  # noqa: E731
     done = {}
     if cache.exists():
         for line in cache.read_text().splitlines():
             row = json.loads(line)
             done[row["key"]] = row
-    todo = [(s, seed) for s in steps for seed in seeds if key(s, seed) not in done]
+    todo = [(v, seed) for v in variants for seed in seeds if key(v, seed) not in done]
     with ProcessPoolExecutor(a.workers) as pool, cache.open("a") as f:
-        futs = {pool.submit(run_one, a.config, s, seed, sets_for(s)): (s, seed) for s, seed in todo}
+        futs = {pool.submit(run_one, a.config, v[0], seed, v[1]): (v, seed) for v, seed in todo}
         for fut in as_completed(futs):
-            s, seed = futs[fut]
-            row = {"key": key(s, seed), **fut.result()}
+            v, seed = futs[fut]
+            row = {"key": key(v, seed), **fut.result()}
             done[row["key"]] = row
             f.write(json.dumps(row) + "\n")
             f.flush()
-    runs = {s: [done[key(s, seed)] for seed in seeds] for s in steps}
-    bad = [(s, r["reason"]) for s in steps for r in runs[s] if r["status"] != "ok"]
+    runs = {v: [done[key(v, seed)] for seed in seeds] for v in variants}
+    bad = [(label(v), r["reason"]) for v in variants for r in runs[v] if r["status"] != "ok"]
     if bad:
         print("failed runs:", bad)
         return
-    fine = steps[-1]
-    print(f"{a.config}: benchmark design on seeds {seeds}; steps {[round(x * 1e3, 4) for x in steps]} ms")
+    fine = variants[-1]
+    print(f"{a.config}: benchmark design on seeds {seeds}; {[label(v) for v in variants]}")
     if a.set:
-        print(f"overrides on every step but the reference ({fine * 1e3:g} ms): {a.set}")
+        print(f"overrides on every variant but the reference ({label(fine)}): {a.set}")
     print(
         "median wall per run: "
-        + ", ".join(f"{np.median([r['wall_time_s'] for r in runs[x]]):.1f} s at {x * 1e3:g} ms" for x in steps)
+        + ", ".join(f"{np.median([r['wall_time_s'] for r in runs[v]]):.1f} s at {label(v)}" for v in variants)
     )
-    for coarse in steps[:-1]:
+    for coarse in variants[:-1]:
         print(
-            f"\n{'metric':28s} {f'mean±σ at {coarse * 1e3:g} ms':>18s} {f'mean±σ at {fine * 1e3:g} ms':>18s} "
+            f"\n{'metric':28s} {f'mean±σ at {label(coarse)}':>18s} {f'mean±σ at {label(fine)}':>18s} "
             f"{'paired Δ % [95 % CI]':>24s} {'CV %':>6s} {'Δ/CV':>6s}"
         )
         for m in METRIC_KEYS:

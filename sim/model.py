@@ -156,10 +156,12 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
     drive = sc.drive is not None
     if drive and floor:
         raise ValueError("the benchmark floor has no drive: build it without scenario.drive")
+    spin_free = not floor and (drive or sc.solver.wheelset_spin == "free")  # the floor: no user functions
     spin_nodes, spin_loads, bogie_torques = [], [], []
     f_tread = tread_forces(sc)  # [N] per wheelset, times the drive factor
-    if drive:  # free spins driven/braked at the treads; the bogie frames take the reaction torques
+    if spin_free:  # each wheelset on its own spin DOF
         spin_nodes, spin_loads = add_spin(mbs, v.wheelset.inertia_yy, f_tread, r0)
+    if drive:  # driven/braked at the treads; the bogie frames take the reaction torques
         for car in cars:
             for b, _ in car.bogies:
                 mb = mbs.AddMarker(MarkerBodyRigid(bodyNumber=b, localPosition=[0.0, 0.0, 0.0]))

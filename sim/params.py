@@ -405,6 +405,12 @@ class Solver(Strict):
         gt=0,
         description="stop when a wheel lifts this far off its rail; default: the wheel profile's flange height",
     )
+    wheelset_spin: Literal["free", "fixed"] = Field(
+        "free",
+        description="free: each wheelset spins on its own degree of freedom with its I_yy (always so with "
+        "scenario.drive); fixed: every wheel turns at V/r0, the rails taking any mean longitudinal creep (the model "
+        "before MODEL_VERSION 6; in flange contact it overstates the longitudinal creep of the flanging wheel)",
+    )
     stop_at_full_unloading: bool = Field(
         False,
         description="stop (status 'unloaded') when both wheels on one side of a bogie have left their rails: "

@@ -23,7 +23,7 @@ from .params import Scenario, apply_scenario_design
 # are taken over the non-default values only, so adding it leaves existing hashes unchanged.
 # tests/test_store.py fails when a recorded default (tests/model_defaults.json) changes while
 # this stays the same.
-MODEL_VERSION = "5"
+MODEL_VERSION = "6"  # 6: wheelsets spin freely by default (solver.wheelset_spin)
 
 
 def _file_digest(path: Path) -> str:

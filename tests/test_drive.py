@@ -109,3 +109,21 @@ def test_couplers_pull_the_trailer_and_a_fixed_train_moves_as_one_body():
     late = r["history"]["t"] >= 2.0
     assert gap[0, late].mean() == pytest.approx(share / 2 / k_fixed, rel=0.1)
     assert gap[1, late].mean() == pytest.approx(-share / 2 / k_fixed, rel=0.1)
+
+
+def test_a_freely_spinning_wheelset_carries_no_net_tread_force():
+    """Torque balance about the axle: a wheelset that spins freely (no drive torque) and runs
+    steadily cannot take a net longitudinal force from the rails, X_L + X_R ≈ 0 (to the rolling
+    radius difference, r_L X_L = −r_R X_R), even in flange contact where the two wheels' rolling
+    radii differ most. With the spin fixed at V/r0 the rails hold the wheelset against its
+    rolling-radius difference and the sum is not zero."""
+    sets = ("scenario.track=tracks/straight_smooth.yaml", "scenario.solver.end_time=3 s")
+    for spin in ("free", "fixed"):
+        r = simulate(scenario(*sets, f"scenario.solver.wheelset_spin={spin}"), history=True)
+        assert r["status"] == "ok", r["reason"]
+        x = r["history"]["X"][:, -60:].mean(axis=1).reshape(4, 2)  # (wheelset, L/R) [N]
+        net, scale = np.abs(x.sum(axis=1)), np.abs(x).max(axis=1)
+        if spin == "free":
+            assert np.all(net <= 0.05 * scale + 20.0)
+        else:
+            assert net.max() > 1e3  # N: the flanging wheelset is held against its rolling-radius difference
