@@ -26,7 +26,7 @@ from .contact.geometry import ContactTable, tabulate
 from .contact.hertz import hertz_contact, kalker_coefficients
 from .contact.law import ContactConstants
 from .contact.profiles import load_profile
-from .motion import Motion, reference_motion, tread_forces
+from .motion import Motion, effective_mass, reference_motion, tread_forces
 from .params import Scenario
 from .parts.bodies import add_car, static_wheel_load
 from .parts.contact import RailInputs, add_contact, add_linear_contact, add_spin, lock_pitch
@@ -161,7 +161,8 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
     f_tread = tread_forces(sc)  # [N] per wheelset, times the drive factor
     if spin_free:  # each wheelset on its own spin DOF
         spin_nodes, spin_loads = add_spin(mbs, v.wheelset.inertia_yy, f_tread, r0)
-    if drive:  # driven/braked at the treads; the bogie frames take the reaction torques
+    hold = spin_free and not drive  # free spins at constant speed: the traction holds the speed
+    if spin_free:  # driven/braked at the treads; the bogie frames take the reaction torques
         for car in cars:
             for b, _ in car.bogies:
                 mb = mbs.AddMarker(MarkerBodyRigid(bodyNumber=b, localPosition=[0.0, 0.0, 0.0]))
@@ -263,7 +264,11 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
     inertia_spin = v.wheelset.inertia_yy
     mass_loads = [f.gravity_load for f in frames]
     last_accel = [0.0]
-    coords, start_of_step = ot.Coordinates, exu.ConfigurationType.StartOfStep
+    coords, rates, start_of_step = ot.Coordinates, ot.Coordinates_t, exu.ConfigurationType.StartOfStep
+    m_eff = effective_mass(sc)
+    w_hold = 2.0 * np.pi * sc.solver.speed_hold_frequency
+    motored = np.repeat(sc.motored(), 4).astype(float)
+    share = motored / motored.sum() if motored.any() else np.full(motored.size, 1.0 / motored.size)
 
     rails_time = [None]  # the time rails.now was last set for [s]
     no_turn = [0.0] * len(cars)
@@ -282,7 +287,10 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
         rails.speed[0] = speed
         rails_time[0] = t
         if drive:
-            drive_loads(mbs, t)
+            drive_loads(mbs, t, f_tread * float(motion.factor(t)))
+        elif hold:  # critically damped on the wheelsets' mean position and velocity in the frame
+            xd = np.mean([mbs.GetNodeOutput(n, rates)[0] for n in ws_nodes])
+            drive_loads(mbs, t, -m_eff * (2.0 * w_hold * xd + w_hold**2 * qs[:, 0].mean()) * share)
         headings = no_turn  # of the track at each car body since the approach [rad]
         if curve is not None:
             rails.curvature[:], headings = curve.update(layout, t)
@@ -296,11 +304,11 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
             mbs.SetLoadParameter(load_m, "loadVector", m.tolist())
         return True
 
-    def drive_loads(mbs, t):
-        # tread torques on the spins (less their share of the frame's acceleration), the reaction
-        # on each bogie frame, and the frame's d'Alembert force on every body
+    def drive_loads(mbs, t, tread):
+        # tread torques (``tread`` [N] per wheelset) on the spins, less their share of the frame's
+        # acceleration; the reaction on each bogie frame; the frame's d'Alembert force on every body
         a = float(motion.acceleration(t))
-        torque = f_tread * float(motion.factor(t)) * r0
+        torque = tread * r0
         for load, tq in zip(spin_loads, torque, strict=True):
             mbs.SetLoadParameter(load, "load", float(tq - inertia_spin * a / r0))
         for j, load in enumerate(bogie_torques):

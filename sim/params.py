@@ -411,6 +411,14 @@ class Solver(Strict):
         "scenario.drive); fixed: every wheel turns at V/r0, the rails taking any mean longitudinal creep (the model "
         "before MODEL_VERSION 6; in flange contact it overstates the longitudinal creep of the flanging wheel)",
     )
+    speed_hold_frequency: Frequency = Field(
+        "0.5 Hz",
+        gt=0,
+        le=5,
+        description="free spins without a drive: the motored wheelsets' traction holds the train at its speed, "
+        "a critically damped control of this bandwidth on the wheelsets' mean longitudinal position and velocity "
+        "(ASSUMPTION: a cruise control well below the wheelset and suspension modes, > 5 Hz)",
+    )
     stop_at_full_unloading: bool = Field(
         False,
         description="stop (status 'unloaded') when both wheels on one side of a bogie have left their rails: "

@@ -67,14 +67,19 @@ def test_sine_vertical_irregularity_gives_1_hz_wheelset_motion():
 
 
 def test_wind_from_the_other_side_mirrors_the_result():
-    ov = (SMOOTH, "scenario.wind.ramp_time=0.5 s")
+    """Mirror symmetry to the solver's accuracy: the two runs differ by the Newton tolerance
+    (3e-5 N at 1e-8), and the second wheelset's flange contact, reached at 0.6 s with free spins,
+    amplifies that difference about 10⁵ times (measured 5.8 N at 1e-8, 57 N at 1e-4): 30 N is
+    0.05 % of the static wheel load, where a sign or side error in the model shows kN."""
+    tight = ("scenario.solver.relative_tolerance=1e-8", "scenario.solver.absolute_tolerance=1e-8")
+    ov = (SMOOTH, "scenario.wind.ramp_time=0.5 s", *tight)
     _, right = run(*ov, "scenario.wind.from_side=right", end="2 s")
     _, left = run(*ov, "scenario.wind.from_side=left", end="2 s")
     hr, hl = right["history"], left["history"]
-    np.testing.assert_allclose(hr["P"][0::2], hl["P"][1::2], rtol=1e-5, atol=1.0)
-    np.testing.assert_allclose(hr["Q"][0::2], -hl["Q"][1::2], rtol=1e-5, atol=1.0)
+    np.testing.assert_allclose(hr["P"][0::2], hl["P"][1::2], rtol=0.0, atol=30.0)
+    np.testing.assert_allclose(hr["Q"][0::2], -hl["Q"][1::2], rtol=0.0, atol=30.0)
     for k, v in right["metrics"].items():
-        assert left["metrics"][k] == pytest.approx(v, rel=1e-5)
+        assert left["metrics"][k] == pytest.approx(v, rel=1e-3, abs=1e-4)
 
 
 def test_doubling_the_side_force_raises_unloading():

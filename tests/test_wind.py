@@ -116,11 +116,14 @@ def test_harmonic_wind_at_the_sway_frequency_resonates():
             "scenario.wind.history.kind=harmonic",
             "scenario.wind.history.amplitude=2 m/s",
             f"scenario.wind.history.frequency={f:.4f} Hz",
+            "scenario.wind.scale=0.5",  # half the paper's load: the leading wheelsets stay off their flanges
             end="14.5 s",
         )
         u = _unloading(r)
         late = r["history"]["t"] > 7.0
         amp[f] = u[late].max() - u[late].min()
+    # the linear response (measured: 0.073 / 0.156 / 0.070 at 0.25, 1 and 2.5 f_n; under the full load
+    # the flange impacts of the leading wheelset answer the 1.5 Hz forcing too, 0.47 there)
     # single-mode estimate: amplification 1/(2ζ) ≈ 1.9 at resonance (ζ ≈ 0.26), ≈ 1 well below it
     # and smaller above it (the car body's other modes, up to the 1.7 Hz yaw, keep it from vanishing)
     assert amp[f_n] > 1.3 * amp[0.25 * f_n]
