@@ -7,7 +7,7 @@ unloading factor (Q0 − Q)/Q0 < 0.8 (here the wheel-load reduction ΔP/P̄, the
 wheelset) and derailment coefficient Q/P < 0.8; one bracketing search per criterion, the safe
 speed the smaller answer. ``--train FILE`` runs the same table on a train
 (``scenario.train=FILE``). Every search is cached in ``--cache`` (JSON lines), so a killed table
-resumes.
+resumes (rows are keyed by MODEL_VERSION, so a model change never reuses them).
 
 Usage: python benchmarks/bench_safe_speed_table.py [--config configs/curve.yaml]
        [--radii 4500,7000,9000] [--winds 15,20,25,30] [--train trains/...] [--workers 2]
@@ -28,6 +28,7 @@ sys.path.insert(0, str(ROOT))
 from optimise.speedlimit import Criterion, safe_speed  # noqa: E402
 from pipeline.config import load  # noqa: E402
 from sampling.executors import LocalPool  # noqa: E402
+from sim.simulate import MODEL_VERSION  # noqa: E402
 
 CRITERIA = (Criterion("wheel_load_reduction", 0.8), Criterion("derailment_coefficient", 0.8))
 
@@ -62,7 +63,7 @@ def main() -> None:
             sc = load(a.config, sets).experiment.build_scenario()
             for w in winds:
                 for crit in CRITERIA:
-                    key = f"{a.config}|{a.train}|{r}|{w:g}|{crit}"
+                    key = f"v{MODEL_VERSION}|{a.config}|{a.train}|{r}|{w:g}|{crit}"
                     if key in done:
                         continue
                     t0 = time.perf_counter()
@@ -99,13 +100,15 @@ def main() -> None:
     for r in radii:
         cells = []
         for w in winds:
-            rows = [done[f"{a.config}|{a.train}|{r}|{w:g}|{c}"] for c in CRITERIA]
+            rows = [done[f"v{MODEL_VERSION}|{a.config}|{a.train}|{r}|{w:g}|{c}"] for c in CRITERIA]
             v = [(x["safe_kmh"] if x["safe_kmh"] is not None else -1.0, x) for x in rows]
             (val, row), tag = min(zip(v, "UQ", strict=True), key=lambda p: p[0][0])
             cells.append(f"{fmt(row['safe_kmh'], row['unsafe_kmh'])} ({tag})")
         print(f"{r} | " + " | ".join(cells))
-    total = sum(x["simulations"] for x in done.values() if x["key"].startswith(f"{a.config}|{a.train}|"))
-    wall = sum(x["wall_s"] for x in done.values() if x["key"].startswith(f"{a.config}|{a.train}|"))
+    total = sum(
+        x["simulations"] for x in done.values() if x["key"].startswith(f"v{MODEL_VERSION}|{a.config}|{a.train}|")
+    )
+    wall = sum(x["wall_s"] for x in done.values() if x["key"].startswith(f"v{MODEL_VERSION}|{a.config}|{a.train}|"))
     print(f"{total} simulations, {wall / 60:.1f} min wall")
 
 

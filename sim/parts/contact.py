@@ -4,9 +4,9 @@ The forces and the Jacobian (a forward difference, block diagonal: each wheelset
 on its own 6 coordinates and 6 velocities only) are the compiled loops of sim/contact/law.py over
 the one kernel of the law and its kinematics. The rails' irregularity at each wheelset and
 the track curvature are inputs the pre-step function writes into :class:`RailInputs`.
-Wheelset pitch is locked; the wheel spin is V/r0 at constant speed, and with a drive V/r0 plus
-the rate of a spin coordinate of its own per wheelset (:func:`add_spin`), on which the drive's
-torque and the treads' creep forces act.
+Wheelset pitch is locked; the wheel spin is V/r0 plus the rate of a spin coordinate of its own
+per wheelset (:func:`add_spin`; ``solver.wheelset_spin: free``, the default), on which the drive's
+torque and the treads' creep forces act, or V/r0 exactly (``fixed``).
 """
 
 from __future__ import annotations
@@ -70,7 +70,7 @@ def contact_functions(table: ContactTable, k: ContactConstants, drop: float, inp
 
 
 def lock_pitch(mbs, nodes: list[int]) -> None:
-    """Fix every wheelset's pitch coordinate (no spin DOF in the track-following frame)."""
+    """Fix every wheelset body's pitch coordinate (the spin, if free, is a coordinate of its own)."""
     gnode = mbs.AddNode(NodePointGround())
     gmarker = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=gnode, coordinate=0))
     for node in nodes:
