@@ -31,6 +31,7 @@ from sim.params import (
     Wind,
 )
 from sim.units import UnitError, factor, parse
+from surrogate.settings import Settings as SurrogateSettings
 
 from .errors import ConfigError
 
@@ -123,30 +124,36 @@ class SamplingSpec(Strict):
     retries: int = Field(1, ge=0)
 
 
+_SURROGATE = SurrogateSettings()  # the defaults live once, in surrogate.model.Settings
+
+
 class SurrogateSpec(Strict):
-    kind: Literal["paper_mlp", "ensemble", "gp"] = "paper_mlp"
-    hidden: list[int] = Field(default_factory=lambda: [64, 48, 32], min_length=1)
+    """The surrogate's settings as the config gives them (surrogate.model.Settings, validated);
+    every default is Settings' own."""
+
+    kind: Literal["paper_mlp", "ensemble", "gp"] = _SURROGATE.kind
+    hidden: list[int] = Field(default_factory=lambda: list(_SURROGATE.hidden), min_length=1)
     activations: list[Literal["tanh", "softplus", "sigmoid", "relu", "silu"]] = Field(
-        default_factory=lambda: ["tanh", "softplus", "sigmoid"], min_length=1
+        default_factory=lambda: list(_SURROGATE.activations), min_length=1
     )
-    learning_rate: float = Field(0.01, gt=0)
-    rho: float = Field(0.9, gt=0, lt=1)
-    epochs: int = Field(3000, ge=1)
-    batch_size: int = Field(0, ge=0, description="0 = full batch")
-    validation_fraction: float = Field(0.2, ge=0, lt=1)
-    patience: int = Field(300, ge=1)
-    ensemble_size: int = Field(5, ge=1)
-    qp_cap: float = Field(1.5, gt=0)
-    output_scales: dict[str, float] = Field(
-        default_factory=lambda: {"vertical_force_kN": 200.0, "wheelset_lateral_force_kN": 150.0}
+    learning_rate: float = Field(_SURROGATE.learning_rate, gt=0)
+    rho: float = Field(_SURROGATE.rho, gt=0, lt=1)
+    epochs: int = Field(_SURROGATE.epochs, ge=1)
+    batch_size: int = Field(_SURROGATE.batch_size, ge=0, description="0 = full batch")
+    validation_fraction: float = Field(_SURROGATE.validation_fraction, ge=0, lt=1)
+    patience: int = Field(_SURROGATE.patience, ge=1)
+    ensemble_size: int = Field(_SURROGATE.ensemble_size, ge=1)
+    qp_cap: float = Field(_SURROGATE.qp_cap, gt=0)
+    output_scales: dict[str, float] = Field(default_factory=lambda: dict(_SURROGATE.output_scales))
+    cv_folds: int = Field(_SURROGATE.cv_folds, ge=2)
+    seed: int = _SURROGATE.seed
+    threads: int = Field(_SURROGATE.threads, ge=1)
+    standardise_outputs: bool = Field(
+        _SURROGATE.standardise_outputs, description="z-score targets (False: paper's fixed scales)"
     )
-    cv_folds: int = Field(5, ge=2)
-    seed: int = 1
-    threads: int = Field(1, ge=1)
-    standardise_outputs: bool = Field(False, description="z-score targets (False: paper's fixed scales)")
-    log_qp: bool = Field(False, description="fit log(Q/P) instead of Q/P")
+    log_qp: bool = Field(_SURROGATE.log_qp, description="fit log(Q/P) instead of Q/P")
     gp_hyper_max: int | None = Field(
-        None,
+        _SURROGATE.gp_hyper_max,
         ge=10,
         description="gp: fit the kernel's hyperparameters on at most this many samples (seeded subset), then "
         "condition the GP on all of them; bounds the O(n^3)-per-step fit (None: all samples)",

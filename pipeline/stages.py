@@ -6,6 +6,7 @@ the stage packages, and commits as it goes, so any stage can be killed and run a
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import time
 from dataclasses import dataclass
@@ -289,28 +290,18 @@ def load_front_file(path: Path) -> dict:
 
 
 def loop_settings(study: Study) -> LoopSettings:
+    """The loop's settings from the config: every LoopSettings field is the optimiser option of the
+    same name (``decision_x`` is ``decision.x``), so an option is declared in the config schema and
+    in LoopSettings and copied here by name, never by hand."""
     o = study.exp.optimiser
-    return LoopSettings(
-        population=o.population,
-        generations=o.generations,
-        partitions=o.partitions,
-        seed=o.seed,
-        infill_k=o.infill_k,
-        infill_strategy=o.infill_strategy,
-        criterion_pct=o.criterion_pct,
-        max_cycles=o.max_cycles,
-        max_simulations=o.max_simulations,
-        constraints=o.constraints,
-        decision_method=o.decision.method,
-        decision_weights=tuple(o.decision.weights),
-        min_cv_r2=o.min_cv_r2,
-        trust_radius_factor=o.trust_radius_factor,
-        output_floor_margin=o.output_floor_margin,
-        polish=o.polish,
-        infill_beta=o.infill_beta,
-        decision_confirm=o.decision.confirm,
-        decision_include_simulated=o.decision.include_simulated,
-    )
+    kw = {}
+    for f in dataclasses.fields(LoopSettings):
+        src, name = (o.decision, f.name.removeprefix("decision_")) if f.name.startswith("decision_") else (o, f.name)
+        if not hasattr(src, name):
+            raise AttributeError(f"LoopSettings.{f.name} has no optimiser option to come from")
+        value = getattr(src, name)
+        kw[f.name] = tuple(value) if isinstance(value, list) else value
+    return LoopSettings(**kw)
 
 
 def stage_optimise(study: Study, executor, log=print) -> dict:

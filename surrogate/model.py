@@ -10,7 +10,7 @@ from __future__ import annotations
 import hashlib
 import json
 import platform
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +19,7 @@ from torch import nn
 
 from .mlp import MLP
 from .scaling import scale_outputs, unscale_outputs
+from .settings import Settings
 
 
 class ModelMismatchError(ValueError):
@@ -59,30 +60,6 @@ def condition_gp(kernel, u: np.ndarray, y: np.ndarray, *, seed: int, optimise: b
         + "; ".join(errors)
         + ")"
     )
-
-
-@dataclass(frozen=True)
-class Settings:
-    kind: str = "paper_mlp"  # paper_mlp | ensemble | gp
-    hidden: list[int] = field(default_factory=lambda: [64, 48, 32])
-    activations: list[str] = field(default_factory=lambda: ["tanh", "softplus", "sigmoid"])
-    learning_rate: float = 0.01
-    rho: float = 0.9
-    epochs: int = 3000
-    batch_size: int = 0
-    validation_fraction: float = 0.2
-    patience: int = 300
-    ensemble_size: int = 5
-    qp_cap: float = 1.5
-    output_scales: dict[str, float] = field(
-        default_factory=lambda: {"vertical_force_kN": 200.0, "wheelset_lateral_force_kN": 150.0}
-    )
-    cv_folds: int = 5
-    seed: int = 1
-    threads: int = 1
-    standardise_outputs: bool = False  # False = the paper's fixed output scales only
-    log_qp: bool = False  # fit log(Q/P) instead of Q/P (after the cap)
-    gp_hyper_max: int | None = None  # gp: kernel hyperparameters fitted on at most this many samples (None: all)
 
 
 def _train_member(x: np.ndarray, t: np.ndarray, s: Settings, seed: int, lower, upper) -> tuple[MLP, dict]:

@@ -95,3 +95,23 @@ def test_an_auto_h_limit_follows_the_vehicles_own_axle_load():
     assert study.limits[3] == pytest.approx(h_limit(v))
     paper = Study(loaded=load(CONFIGS / "paper.yaml"), store=None, space=None)
     assert paper.limits[3] == 55.5
+
+
+def test_each_setting_is_written_once():
+    """The config's surrogate defaults are surrogate.settings.Settings' own, and every loop
+    setting comes from the optimiser option of the same name (no hand-copied field lists)."""
+    import dataclasses
+
+    from optimise.loop import LoopSettings
+    from pipeline.config import SurrogateSpec, load
+    from pipeline.stages import loop_settings
+    from surrogate.settings import Settings
+
+    assert SurrogateSpec().model_dump() == dataclasses.asdict(Settings())
+    exp = load(CONFIGS / "paper_guarded.yaml").experiment
+    s = loop_settings(type("Study", (), {"exp": exp})())
+    o = exp.optimiser
+    for f in dataclasses.fields(LoopSettings):
+        src = o.decision if f.name.startswith("decision_") else o
+        want = getattr(src, f.name.removeprefix("decision_") if src is o.decision else f.name)
+        assert getattr(s, f.name) == (tuple(want) if isinstance(want, list) else want), f.name
