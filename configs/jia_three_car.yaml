@@ -6,7 +6,8 @@
 #   * traction from 150 km/h in 15 m/s wind: 5 750 N on each of the 8 motored wheelsets (head and
 #     tail cars; the middle car a trailer).
 # The simulated time takes the whole train from the start through the circle and half the exit
-# transition (631.5 m of track: 9.5 s braking from 250 km/h, 14.5 s accelerating from 150 km/h).
+# transition (651.5 m of track: 9.8 s braking from 250 km/h, 14.9 s accelerating from 150 km/h;
+# sim.transforms.with_speed computes the same along the reference motion).
 # Each car's loads are the ASSUMED coefficients against yaw angle through the paper's CFD point
 # (trains/crh380a_three_car_ivs_aero.yaml), so they follow the relative wind at any speed; the
 # coupler and damper values are ASSUMPTIONS (see that file). Criteria as Jia et al.: unloading
@@ -24,7 +25,7 @@ scenario:
   track: tracks/curve_r7000_jia_tbt3352.yaml
   speed: 250 km/h
   drive: {mode: braking, force: 89.371 kN}
-  solver: {end_time: 9.5 s}
+  solver: {end_time: 9.8 s}
 load_cases:
   - name: braking from 250 km/h, 25 m/s
     set:
@@ -35,7 +36,7 @@ load_cases:
     set:
       scenario.speed: 150 km/h
       scenario.drive: {mode: traction, force: 5.75 kN}
-      scenario.solver.end_time: 14.5 s
+      scenario.solver.end_time: 14.9 s
 design_space:
   ivs_damper:            {unit: kN*s/m, min: 50, max: 400, benchmark: 200,
                           note: "each of the two longitudinal inter-car dampers (ASSUMED range around the assumed 200)"}

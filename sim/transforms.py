@@ -36,8 +36,13 @@ def with_speed(sc: Scenario, speed: float) -> Scenario:
     lay = sc.track.layout.for_speed(speed) if sc.track.layout is not None else None
     if lay is not None:
         route = lay.approach + lay.transition_in + lay.circle + 0.5 * lay.transition_out + train_length(sc)
-        check_constraints(Solver, "end_time", route / speed)
-        out = out.model_copy(update={"solver": sc.solver.model_copy(update={"end_time": route / speed})})
+        end = route / speed
+        if sc.drive is not None:  # braking or accelerating: the time the reference motion takes for the route
+            from .motion import reference_motion
+
+            end = reference_motion(out).time_at(route, 4.0 * end)
+        check_constraints(Solver, "end_time", end)
+        out = out.model_copy(update={"solver": sc.solver.model_copy(update={"end_time": end})})
     return out
 
 

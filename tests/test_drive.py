@@ -127,3 +127,16 @@ def test_a_freely_spinning_wheelset_carries_no_net_tread_force():
             assert np.all(net <= 0.05 * scale + 20.0)
         else:
             assert net.max() > 1e3  # N: the flanging wheelset is held against its rolling-radius difference
+
+
+def test_the_curve_run_time_follows_the_braking_train():
+    """A speed search on a curve sets the run time so the train reaches half the exit transition;
+    braking, it needs longer than at constant speed, as far as its reference motion says."""
+    from sim.transforms import train_length, with_speed
+
+    sc = scenario("scenario.track=tracks/curve_r7000_jia_tbt3352.yaml", BRAKING)
+    out = with_speed(sc, 250 / 3.6)
+    lay = sc.track.layout.for_speed(250 / 3.6)
+    route = lay.approach + lay.transition_in + lay.circle + 0.5 * lay.transition_out + train_length(sc)
+    assert reference_motion(out).distance(out.solver.end_time) == pytest.approx(route, rel=1e-3)
+    assert out.solver.end_time > route / (250 / 3.6)
