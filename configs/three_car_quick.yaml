@@ -2,7 +2,7 @@
 # inter-vehicle suspension between the cars (trains/crh380a_three_car_ivs.yaml, ASSUMED coupler and
 # damper values), and the question Jia et al. (2023) leave open: the inter-car damper and the
 # coupler stiffness as design variables beside the nine bogie parameters, shared by both
-# couplings. Constant speed (traction and braking are not modelled yet). Metrics are the worst
+# couplings. Constant speed (traction and braking: configs/jia_three_car.yaml). Metrics are the worst
 # over the three cars.
 extends: quick.yaml
 name: three-car-quick
