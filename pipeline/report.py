@@ -18,13 +18,12 @@ from pathlib import Path
 import numpy as np
 
 from optimise.infill import candidates
-from sampling.realisations import with_track_seed
 from sim.metrics import METRIC_KEYS
-from sim.simulate import simulate
 from sim.track import describe as describe_track
 from sim.wind import describe as describe_wind
 
 from . import figures
+from .histories import load_history
 from .provenance import versions
 from .stages import load_front_file
 
@@ -82,23 +81,6 @@ class _Doc:
 
 def _vec(metrics):
     return None if not metrics else np.array([metrics[k] for k in METRIC_KEYS])
-
-
-def _history(study, name: str, x: np.ndarray) -> dict | None:
-    """Time histories of a design, simulated once and kept in DIR/histories/."""
-    path = study.store.subdir("histories") / f"{name}.npz"
-    if path.exists():
-        d = np.load(path)
-        return {k: d[k] for k in d.files}
-    sc = study.cases[0][1]
-    if study.robust is not None:  # the first training realisation
-        sc = with_track_seed(sc, study.robust.track_seeds[0])
-    r = simulate(sc, study.space.to_si(x), history=True)
-    if r["status"] != "ok":
-        return None
-    h = {k: v for k, v in r["history"].items() if not k.endswith("_solver") and isinstance(v, np.ndarray)}
-    np.savez(path, **h)
-    return h
 
 
 def _sobol(study, model, n: int = 512) -> tuple[np.ndarray, np.ndarray]:
@@ -502,8 +484,13 @@ def build_report(study) -> Path:
 
     if bench is not None:
         doc.heading("Time histories, wheelset 2")
-        hb = _history(study, "benchmark", sp.benchmark())
-        hc = _history(study, "chosen", sp.vector(chosen["design"], check_bounds=False)) if chosen else None
+        root = study.store.root
+        hb = load_history(root, "benchmark", sp.benchmark())
+        hc = load_history(root, "chosen", sp.vector(chosen["design"], check_bounds=False)) if chosen else None
+        if hb is None:
+            doc.para(
+                "No time histories stored for these designs: `crosswind optimise` simulates them after the decision."
+            )
         if hb is not None:
             doc.figure(
                 figures.histories(hb, hc, wheelset=1),

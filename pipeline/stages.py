@@ -27,6 +27,7 @@ from surrogate.quality import cross_validate
 
 from .config import Loaded
 from .errors import StageError, StoreError
+from .histories import simulate_histories
 from .provenance import versions
 from .robust import simulate_robust, verify
 from .store import RunStore
@@ -401,6 +402,7 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
                 log(f"verification: {chosen['verification']['verdict']}")
                 study.store.set_meta("chosen", chosen)
     study.store.set_meta("loop", {**out, "wall_time_s": time.perf_counter() - t0})
+    simulate_histories(study, chosen, log=log)
     return {**out, "chosen": chosen}
 
 

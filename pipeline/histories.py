@@ -1,0 +1,62 @@
+"""Time histories of the benchmark and the chosen design, for the report.
+
+The optimise stage simulates them once, after the decision (:func:`simulate_histories`), on the
+first load case and, for a robust study, the first training realisation, and keeps them in
+DIR/histories/ with the design they belong to. The report only reads them (:func:`load_history`):
+it never simulates.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from sampling.realisations import with_track_seed
+from sim.simulate import simulate
+
+NAMES = ("benchmark", "chosen")
+
+
+def _path(root: Path, name: str) -> Path:
+    return Path(root) / "histories" / f"{name}.npz"
+
+
+def load_history(root: Path, name: str, design: np.ndarray | None = None) -> dict | None:
+    """The stored history ``name`` of the run in ``root`` (None if there is none, or if it belongs
+    to another design than ``design``, in design units)."""
+    path = _path(root, name)
+    if not path.exists():
+        return None
+    with np.load(path) as d:
+        h = {k: d[k] for k in d.files}
+    stored = h.pop("design", None)
+    if design is not None and (stored is None or not np.allclose(stored, design, rtol=1e-12, atol=0.0)):
+        return None
+    return h
+
+
+def simulate_histories(study, chosen: dict | None, log=print) -> list[str]:
+    """Simulate and store the benchmark's and the chosen design's histories that are not stored
+    yet for these designs; returns the names simulated."""
+    sp = study.space
+    designs = {"benchmark": sp.benchmark()}
+    if chosen:
+        designs["chosen"] = sp.vector(chosen["design"], check_bounds=False)
+    sc = study.cases[0][1]
+    if study.robust is not None:  # the first training realisation
+        sc = with_track_seed(sc, study.robust.track_seeds[0])
+    done = []
+    for name, x in designs.items():
+        if load_history(study.store.root, name, x) is not None:
+            continue
+        log(f"simulating the {name} design's time histories for the report")
+        r = simulate(sc, sp.to_si(x), history=True)
+        if r["status"] != "ok":
+            log(f"{name}: no histories ({r['status']}: {r['reason']})")
+            continue
+        h = {k: v for k, v in r["history"].items() if not k.endswith("_solver") and isinstance(v, np.ndarray)}
+        study.store.subdir("histories")
+        np.savez(_path(study.store.root, name), design=np.asarray(x, dtype=float), **h)
+        done.append(name)
+    return done
