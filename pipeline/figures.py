@@ -158,3 +158,60 @@ def sensitivity(st, s1, names):
     fig.suptitle("Which design variables drive which metric (Sobol indices on the final surrogate)")
     fig.tight_layout()
     return fig
+
+
+def train_cars(
+    per_car_bench, per_car_chosen, limits, *, centre_distance, semi_bogie, semi_wheelbase, wind_from="right"
+):
+    """The train drawn from the side, each car body coloured by its worst metric/limit ratio for
+    the chosen design, and beneath it every car's five ratios, benchmark against chosen.
+
+    ``per_car_*``: {car name: {metric: value}} from the front; geometry in metres."""
+    cars = list((per_car_chosen or per_car_bench).keys())
+    ratio = {}
+    for lab, per in (("benchmark", per_car_bench), ("chosen", per_car_chosen)):
+        if per:
+            ratio[lab] = np.array([[per[c][k] / limits[k] for k in METRIC_KEYS] for c in cars])
+    fig, (ax0, ax1) = plt.subplots(2, 1, figsize=(12, 8), gridspec_kw={"height_ratios": [1, 1.8]})
+    cmap = plt.get_cmap("RdYlGn_r")
+    length = centre_distance - 1.0  # car-body length drawn [m]: the centre distance less a 1 m gap
+    shown = ratio.get("chosen", ratio.get("benchmark"))
+    for i, car in enumerate(cars):
+        xc = -i * centre_distance  # car-body centre, the head car at 0, x forward
+        worst = float(shown[i].max())
+        ax0.add_patch(
+            plt.Rectangle((xc - length / 2, 1.2), length, 2.6, facecolor=cmap(min(worst, 1.2) / 1.2), edgecolor="k")
+        )
+        k = int(np.argmax(shown[i]))
+        ax0.text(xc, 2.5, f"{car}\nworst {worst:.2f}\n({RATIO_LABELS[METRIC_KEYS[k]].split(' ')[0]})", ha="center",
+                 va="center", fontsize=9)  # fmt: skip
+        for xb in (xc + semi_bogie, xc - semi_bogie):
+            ax0.add_patch(
+                plt.Rectangle((xb - semi_wheelbase - 0.6, 0.55), 2 * semi_wheelbase + 1.2, 0.45, color="0.35")
+            )
+            ax0.plot([xb + semi_wheelbase, xb - semi_wheelbase], [0.43, 0.43], "o", color="0.15", ms=9)
+    if length > 0:
+        ax0.annotate("", xy=(centre_distance * 0.35, 2.5), xytext=(centre_distance * 0.7, 2.5),
+                     arrowprops={"arrowstyle": "<-"})  # fmt: skip
+        ax0.text(centre_distance * 0.52, 2.9, "running direction", ha="center", fontsize=8)
+    ax0.plot([-len(cars) * centre_distance, centre_distance], [0, 0], color="0.5", lw=2)
+    ax0.set_xlim(-(len(cars) - 0.5) * centre_distance - 2, centre_distance * 0.75)
+    ax0.set_ylim(-0.3, 4.3)
+    ax0.set_xlabel("position along the train [m] (head car's centre at 0)")
+    ax0.set_yticks([])
+    ax0.set_title(f"car bodies coloured by the chosen design's worst metric/limit ratio (wind from the {wind_from})")
+    width = 0.8 / max(len(ratio), 1)
+    xs = np.arange(len(METRIC_KEYS))
+    for i, car in enumerate(cars):
+        for j, (lab, r) in enumerate(ratio.items()):
+            off = (i - (len(cars) - 1) / 2) * (len(ratio) * width + 0.02) / len(cars) + (j - 0.5) * width / len(cars)
+            ax1.bar(xs + off, r[i], width / len(cars), color=f"C{i}", alpha=1.0 if lab == "chosen" else 0.45,
+                    hatch=None if lab == "chosen" else "//", edgecolor="k", lw=0.3,
+                    label=f"{car}, {lab}")  # fmt: skip
+    ax1.axhline(1.0, color="k", lw=1)
+    ax1.set_xticks(xs, [RATIO_LABELS[k] for k in METRIC_KEYS])
+    ax1.set_ylabel("metric ÷ its limit [-]")
+    ax1.grid(axis="y", alpha=0.3)
+    ax1.legend(ncol=len(cars), fontsize=8)
+    fig.tight_layout()
+    return fig

@@ -2,12 +2,13 @@
 
 The optimise stage simulates them once, after the decision (:func:`simulate_histories`), on the
 first load case and, for a robust study, the first training realisation, and keeps them in
-DIR/histories/ with the design they belong to. The report only reads them (:func:`load_history`):
-it never simulates.
+DIR/histories/ with the design they belong to (and, for a train, each car's metrics). The report
+only reads them (:func:`load_history`): it never simulates.
 """
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -31,6 +32,8 @@ def load_history(root: Path, name: str, design: np.ndarray | None = None) -> dic
     with np.load(path) as d:
         h = {k: d[k] for k in d.files}
     stored = h.pop("design", None)
+    if "per_car_json" in h:  # a train: each car's metrics
+        h["per_car"] = json.loads(str(h.pop("per_car_json")))
     if design is not None and (stored is None or not np.allclose(stored, design, rtol=1e-12, atol=0.0)):
         return None
     return h
@@ -56,6 +59,8 @@ def simulate_histories(study, chosen: dict | None, log=print) -> list[str]:
             log(f"{name}: no histories ({r['status']}: {r['reason']})")
             continue
         h = {k: v for k, v in r["history"].items() if not k.endswith("_solver") and isinstance(v, np.ndarray)}
+        if r.get("per_car"):
+            h["per_car_json"] = np.array(json.dumps(r["per_car"]))
         study.store.subdir("histories")
         np.savez(_path(study.store.root, name), design=np.asarray(x, dtype=float), **h)
         done.append(name)

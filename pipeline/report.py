@@ -499,6 +499,24 @@ def build_report(study) -> Path:
                 "acceleration and roll: benchmark vs chosen"
                 + (f" (track seed {study.robust.track_seeds[0]})" if study.robust is not None else ""),
             )
+        train = study.cases[0][1].train
+        if train is not None and hb is not None and hb.get("per_car") and (hc is None or hc.get("per_car")):
+            g = study.cases[0][1].vehicle.geometry
+            doc.heading("The train")
+            doc.figure(
+                figures.train_cars(
+                    hb["per_car"],
+                    hc["per_car"] if hc else None,
+                    dict(zip(METRIC_KEYS, study.limits, strict=True)),
+                    centre_distance=train.couplings[0].centre_distance if train.couplings else 25.0,
+                    semi_bogie=g.semi_bogie_distance,
+                    semi_wheelbase=g.semi_wheelbase,
+                    wind_from=study.cases[0][1].wind.from_side,
+                ),
+                "train",
+                "Each car's metrics against their limits, benchmark vs chosen"
+                + (f" (track seed {study.robust.track_seeds[0]})" if study.robust is not None else ""),
+            )
         locs = []
         for name, row in (
             ("benchmark", bench),

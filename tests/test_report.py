@@ -259,3 +259,19 @@ def test_an_optimistic_front_is_warned_about(tmp_path):
 
     assert "optimistic" in html([0.598, 0.598, 0.598], [0.735, 0.731, 0.772])  # the real GP loop's case
     assert "optimistic" not in html([0.6095, 0.6096, 0.6107], [0.6104, 0.6109, 0.6099])  # the ensemble's
+
+
+def test_the_train_figure_draws_every_car_with_its_ratios():
+    """A train's report figure: one car body per car, coloured by its worst ratio, and five bars
+    per car and design (the ratios the per-car metrics give)."""
+    from pipeline import figures
+    from sim.metrics import METRIC_KEYS
+
+    limits = dict(zip(METRIC_KEYS, (0.8, 160.0, 0.8, 55.5, 0.9), strict=True))
+    per = {c: {k: limits[k] * f for k in METRIC_KEYS} for c, f in (("head", 0.9), ("middle", 0.3), ("tail", 0.5))}
+    fig = figures.train_cars(per, per, limits, centre_distance=25.75, semi_bogie=8.75, semi_wheelbase=1.25)
+    top, bars = fig.axes
+    assert len(top.patches) == 3 + 6  # three car bodies, six bogie frames
+    heights = sorted({round(p.get_height(), 6) for p in bars.patches})
+    assert heights == [0.3, 0.5, 0.9] and len(bars.patches) == 3 * 2 * 5
+    assert [t.get_text().split("\n")[0] for t in top.texts[:3]] == ["head", "middle", "tail"]
