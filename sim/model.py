@@ -264,12 +264,18 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
     inertia_spin = v.wheelset.inertia_yy
     mass_loads = [f.gravity_load for f in frames]
     last_accel = [0.0]
-    coords, rates, start_of_step = ot.Coordinates, ot.Coordinates_t, exu.ConfigurationType.StartOfStep
+    current, start_of_step = exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep
+    ws_index: list[np.ndarray] = []
+    n_ws = len(ws_nodes)
     m_eff = effective_mass(sc)
     w_hold = 2.0 * np.pi * sc.solver.speed_hold_frequency
     motored = np.repeat(sc.motored(), 4).astype(float)
     share = motored / motored.sum() if motored.any() else np.full(motored.size, 1.0 / motored.size)
 
+    # a ramp-and-hold wind's loads stop changing after the ramp, unless they follow the relative
+    # wind (coefficients) of a varying speed or heading
+    steady = [w.history.kind == "ramp" and (w.aero is None or (motion.constant and curve is None)) for w in car_winds]
+    settled = [False] * len(car_winds)
     rails_time = [None]  # the time rails.now was last set for [s]
     no_turn = [0.0] * len(cars)
 
@@ -278,7 +284,10 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
         # the checks compare it with the rails at that time (those the previous call set, unless the
         # step was retried), the contact gets the rails at t
         t_state = mbs.systemData.GetTime(start_of_step) if t > 0.0 else 0.0
-        qs = np.array([mbs.GetNodeOutput(n, coords) for n in ws_nodes])
+        if not ws_index:  # the wheelsets' places in the system's coordinates (known once assembled)
+            ws_index.append(np.array([[mbs.GetNodeODE2Index(n) + k for k in range(6)] for n in ws_nodes]))
+        q_all = mbs.systemData.GetODE2Coordinates(configuration=current)
+        qs = q_all[ws_index[0]]
         at_state = rails.now.copy() if rails_time[0] == t_state else irr.at(route_x0 + motion.distance(t_state))[0]
         speed = float(motion.speed(t))
         vals, slopes = irr.at(route_x0 + motion.distance(t))
@@ -289,8 +298,9 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
         if drive:
             drive_loads(mbs, t, f_tread * float(motion.factor(t)))
         elif hold:  # critically damped on the wheelsets' mean position and velocity in the frame
-            xd = np.mean([mbs.GetNodeOutput(n, rates)[0] for n in ws_nodes])
-            drive_loads(mbs, t, -m_eff * (2.0 * w_hold * xd + w_hold**2 * qs[:, 0].mean()) * share)
+            # sum / n: np.mean's arithmetic without its per-call overhead
+            xd = mbs.systemData.GetODE2Coordinates_t(configuration=current)[ws_index[0][:, 0]].sum() / n_ws
+            drive_loads(mbs, t, -m_eff * (2.0 * w_hold * xd + w_hold**2 * (qs[:, 0].sum() / n_ws)) * share)
         headings = no_turn  # of the track at each car body since the approach [rad]
         if curve is not None:
             rails.curvature[:], headings = curve.update(layout, t)
@@ -298,16 +308,21 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
         if stop is not None:
             built.status["stop"] = stop
             return False
-        for (load_f, load_m), w, heading, g0 in zip(wind_loads, car_winds, headings, gust_starts, strict=True):
+        for i, ((load_f, load_m), w, heading, g0) in enumerate(
+            zip(wind_loads, car_winds, headings, gust_starts, strict=True)
+        ):
+            if settled[i]:
+                continue
             f, m = loads_at(w, t, train_speed=speed, heading=heading, cg_height=hc, gust_start=g0)
             mbs.SetLoadParameter(load_f, "loadVector", f.tolist())
             mbs.SetLoadParameter(load_m, "loadVector", m.tolist())
+            settled[i] = steady[i] and t > w.ramp_time  # held from here on: no need to set it again
         return True
 
     def drive_loads(mbs, t, tread):
         # tread torques (``tread`` [N] per wheelset) on the spins, less their share of the frame's
         # acceleration; the reaction on each bogie frame; the frame's d'Alembert force on every body
-        a = float(motion.acceleration(t))
+        a = 0.0 if motion.constant else float(motion.acceleration(t))
         torque = tread * r0
         for load, tq in zip(spin_loads, torque, strict=True):
             mbs.SetLoadParameter(load, "load", float(tq - inertia_spin * a / r0))

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
 from .params import CsvIrregularity, CurveLayout, NoIrregularity, SineIrregularity, SpectrumIrregularity, Track
 
@@ -79,13 +80,38 @@ class Irregularity:
         return float(self.x[1] - self.x[0])
 
     def at(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Rail values and slopes at route positions ``X`` (k,): two (4, k) arrays."""
+        """Rail values and slopes at route positions ``X`` (k,): two (4, k) arrays (linear
+        interpolation, clamped at the ends)."""
+        X = np.asarray(X, dtype=float)
+        if X.ndim == 1 and X.size <= 64:  # the per-step call: compiled, no temporaries
+            return _interp_rails(self.rails, self.slopes, float(self.x[0]), self.dx, X)
         u = np.clip((X - self.x[0]) / self.dx, 0.0, len(self.x) - 1.000001)
         i = u.astype(int)
         w = u - i
         vals = self.rails[:, i] * (1 - w) + self.rails[:, i + 1] * w
         slopes = self.slopes[:, i] * (1 - w) + self.slopes[:, i + 1] * w
         return vals, slopes
+
+
+@njit(cache=True)
+def _interp_rails(rails, slopes, x0, dx, X):
+    """:meth:`Irregularity.at` for a few positions, the same arithmetic element by element."""
+    k = X.shape[0]
+    top = rails.shape[1] - 1.000001
+    vals = np.empty((4, k))
+    slp = np.empty((4, k))
+    for j in range(k):
+        u = (X[j] - x0) / dx
+        if u < 0.0:
+            u = 0.0
+        elif u > top:
+            u = top
+        i = int(u)
+        w = u - i
+        for c in range(4):
+            vals[c, j] = rails[c, i] * (1 - w) + rails[c, i + 1] * w
+            slp[c, j] = slopes[c, i] * (1 - w) + slopes[c, i + 1] * w
+    return vals, slp
 
 
 def _rails(x: np.ndarray, ch: dict[str, np.ndarray], fade: np.ndarray) -> Irregularity:

@@ -14,6 +14,7 @@ time the step ends at.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from ..contact.geometry import ContactTable
 from ..metrics import full_unloading_window
@@ -52,9 +53,11 @@ class StopRules:
         ``t_state`` [s], ``rails`` (4, n) the rails' left y, right y, left z, right z there [m]."""
         if not np.all(np.isfinite(qs)):
             return "diverged", f"non-finite wheelset state at t = {t_state:.3f} s"
-        y = qs[:, 1]
-        s = np.stack([y - rails[0], -(y - rails[1])])  # (2, n) shift towards own flange
-        if np.any(s > self.s_lim):
+        s, gaps = _shifts_and_gaps(
+            np.ascontiguousarray(qs, dtype=float), np.ascontiguousarray(rails, dtype=float), self.drop, self.half,
+            self.table.shift, self.table.rise,
+        )  # fmt: skip
+        if s.max() > self.s_lim:
             iw = int(np.argmax(s.max(axis=0)))
             return (
                 "flange_climb",
@@ -63,14 +66,13 @@ class StopRules:
             )
         # vertical gap of every wheel above its rail (rigid-contact height at the current shift);
         # gap > 0 is exactly the contact law's zero normal force
-        for si, sigma in enumerate((1.0, -1.0)):
-            z_w = qs[:, 2] - self.drop + sigma * self.half * qs[:, 3]
-            gap = z_w - rails[2 + si] - np.interp(s[si], self.table.shift, self.table.rise)
+        for si in range(2):
+            gap = gaps[si]
             if self.stop_unloaded and t_state >= self.skip:
                 stop = self._unloading(si, gap, t_state)
                 if stop:
                     return stop
-            if np.any(gap > self.lift_lim):
+            if gap.max() > self.lift_lim:
                 iw = int(np.argmax(gap))
                 return (
                     "wheel_lift",
@@ -95,3 +97,22 @@ class StopRules:
                     f"{self.hold * 1e3:.0f} ms, the metrics' post-processing window)",
                 )
         return None
+
+
+@njit(cache=True)
+def _shifts_and_gaps(qs, rails, drop, half, shift, rise):
+    """Each wheel's shift towards its own flange [m] and its height above its rail [m], (2, n) each
+    (left, right), for wheelset coordinates ``qs`` (n, 6) and ``rails`` (4, n)."""
+    n = qs.shape[0]
+    s = np.empty((2, n))
+    gap = np.empty((2, n))
+    for i in range(n):
+        y = qs[i, 1]
+        s[0, i] = y - rails[0, i]
+        s[1, i] = -(y - rails[1, i])
+    for si in range(2):
+        sigma = 1.0 - 2.0 * si
+        for i in range(n):
+            z_w = qs[i, 2] - drop + sigma * half * qs[i, 3]
+            gap[si, i] = z_w - rails[2 + si, i] - np.interp(s[si, i], shift, rise)
+    return s, gap
