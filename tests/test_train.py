@@ -58,15 +58,18 @@ def _per_car_P(r, i):
 def test_cars_behave_alone_when_nothing_couples_them_and_not_when_fixed():
     """Inter-vehicle suspension with a backlash never reached, no dampers and a free coupling point
     transmits nothing: each car's wheel loads equal those of that car simulated alone with its own
-    wind. A fixed connection passes the head car's side load on: the middle car's loads differ."""
+    wind. A fixed connection passes the head car's side load on: the middle car's loads differ.
+    Spins fixed at V/r0: with free spins the speed hold acts on the train as a whole (its mean
+    motion), which couples the cars through the traction as a train's does (40 N of 65 kN here)."""
+    spin = "scenario.solver.wheelset_spin=fixed"
     free = (
         "{kind: ivs, centre_distance: 25.75 m, height: 1.0 m, coupler_stiffness: 20 MN/m, backlash: 0.5 m, "
         "damper: 0 N*s/m, damper_half_span: 0.6 m}"
     )
-    _, train = _run(THREE, f"scenario.train.couplings=[{free}, {free}]")
-    _, fixed = _run(FIXED)
+    _, train = _run(THREE, f"scenario.train.couplings=[{free}, {free}]", spin)
+    _, fixed = _run(FIXED, spin)
     for i, wind in enumerate(("paper_head_car_15ms", "paper_middle_car_15ms", "paper_tail_car_15ms")):
-        _, alone = _run(f"scenario.wind=loads/{wind}.yaml", "scenario.wind.ramp_time=2 s")  # as the train file's
+        _, alone = _run(f"scenario.wind=loads/{wind}.yaml", "scenario.wind.ramp_time=2 s", spin)  # as the train's
         np.testing.assert_allclose(_per_car_P(train, i), alone["history"]["P"], rtol=1e-6, atol=1.0)
         if i == 1:
             middle_alone = alone["history"]["P"]
