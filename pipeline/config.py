@@ -124,11 +124,11 @@ class SamplingSpec(Strict):
     retries: int = Field(1, ge=0)
 
 
-_SURROGATE = SurrogateSettings()  # the defaults live once, in surrogate.model.Settings
+_SURROGATE = SurrogateSettings()  # the defaults live once, in surrogate.settings.Settings
 
 
 class SurrogateSpec(Strict):
-    """The surrogate's settings as the config gives them (surrogate.model.Settings, validated);
+    """The surrogate's settings as the config gives them (surrogate.settings.Settings, validated);
     every default is Settings' own."""
 
     kind: Literal["paper_mlp", "ensemble", "gp"] = _SURROGATE.kind

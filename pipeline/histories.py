@@ -32,10 +32,10 @@ def load_history(root: Path, name: str, design: np.ndarray | None = None) -> dic
     with np.load(path) as d:
         h = {k: d[k] for k in d.files}
     stored = h.pop("design", None)
-    if "per_car_json" in h:  # a train: each car's metrics
-        h["per_car"] = json.loads(str(h.pop("per_car_json")))
     if design is not None and (stored is None or not np.allclose(stored, design, rtol=1e-12, atol=0.0)):
         return None
+    if "per_car_json" in h:  # a train: each car's metrics
+        h["per_car"] = json.loads(str(h.pop("per_car_json")))
     return h
 
 

@@ -491,7 +491,7 @@ def build_report(study) -> Path:
             doc.para(
                 "No time histories stored for these designs: `crosswind optimise` simulates them after the decision."
             )
-        if hb is not None:
+        else:
             doc.figure(
                 figures.histories(hb, hc, wheelset=1),
                 "histories",

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import hashlib
 
-from sim.metrics import LOWER_IS_WORSE
+from sim.metrics import worst_index
 from sim.params import Scenario
 
 
@@ -27,6 +27,9 @@ def cases_hash(cases: tuple[tuple[str, Scenario], ...], design_si: dict[str, flo
     return hashlib.sha256("|".join(parts).encode()).hexdigest()[:24]
 
 
+_KEPT = ("per_car", "train_speed_kmh")  # where a run has them: a train's metrics per car, the speed under a drive
+
+
 def combined_skeleton(results: list[tuple[object, dict]], key: str) -> dict:
     """The result several runs [(label, result)] make together, before its metrics: ok, the summed
     simulated and wall times, and each run's status, reason and metrics under ``key``."""
@@ -38,14 +41,10 @@ def combined_skeleton(results: list[tuple[object, dict]], key: str) -> dict:
         "simulated_time_s": sum(r.get("simulated_time_s") or 0.0 for _, r in results),
         "wall_time_s": sum(r.get("wall_time_s") or 0.0 for _, r in results),
         key: {
-            str(name): {k: r.get(k) for k in ("status", "reason", "metrics", *_KEPT) if k in r or k in _ALWAYS}
+            str(name): {**{k: r.get(k) for k in ("status", "reason", "metrics")}, **{k: r[k] for k in _KEPT if k in r}}
             for name, r in results
         },
     }
-
-
-_ALWAYS = ("status", "reason", "metrics")
-_KEPT = ("per_car", "train_speed_kmh")  # a train's metrics per car, the speed at start and end under a drive
 
 
 def worst_per_car(results: list[tuple[object, dict]]) -> dict | None:
@@ -58,7 +57,7 @@ def worst_per_car(results: list[tuple[object, dict]]) -> dict | None:
         out[car] = {}
         for key in per[0][car]:
             vals = [p[car][key] for p in per if key in p.get(car, {})]
-            out[car][key] = min(vals) if key in LOWER_IS_WORSE else max(vals)
+            out[car][key] = vals[worst_index(key, vals)]
     return out
 
 
@@ -75,7 +74,7 @@ def combine(results: list[tuple[str, dict]]) -> dict:
         metrics, where = {}, {}
         for key in have[0][1]["metrics"]:
             vals = [(r["metrics"][key], n, r) for n, r in have if key in r["metrics"]]
-            pick = min(vals, key=lambda v: v[0]) if key in LOWER_IS_WORSE else max(vals, key=lambda v: v[0])
+            pick = vals[worst_index(key, [v[0] for v in vals])]
             metrics[key] = pick[0]
             loc = dict((pick[2].get("max_location") or {}).get(key) or {})
             loc["case"] = pick[1]

@@ -40,6 +40,15 @@ METRIC_KEYS = (
 EXTRA_KEYS = ("en14067_unloading", "nadal_margin")
 # every metric is worse when larger except the Nadal margin, (Q/P)_cri − Q/P, worse when smaller
 LOWER_IS_WORSE = frozenset({"nadal_margin"})
+
+
+def worst_index(key: str, values) -> int:
+    """Where the worst of ``values`` of metric ``key`` is (the largest; the smallest for the
+    metrics in LOWER_IS_WORSE); the first of equals."""
+    pick = min if key in LOWER_IS_WORSE else max
+    return pick(range(len(values)), key=values.__getitem__)
+
+
 WHEEL_NAMES = [f"wheelset {i + 1} {side}" for i in range(4) for side in ("left", "right")]
 
 
@@ -56,7 +65,7 @@ def wheel_forces(built, t: np.ndarray, q: np.ndarray, qd: np.ndarray, spind: np.
     rate = np.zeros((n, 4, t.size))
     curv = np.zeros((n, t.size))
     run = built.motion.distance(t)
-    speed = np.broadcast_to(built.motion.speed(t), t.shape).astype(float)
+    speed = np.asarray(built.motion.speed(t), dtype=float)  # (nt,)
     for i in range(n):
         x = built.route_x0[i] + run
         now[i], slopes = built.irregularity.at(x)

@@ -61,7 +61,7 @@ class Built:
     car_names: list[str]  # from the front; wheelsets 4i..4i+3 belong to car i
     sensors: dict[str, list[int]]
     motion: Motion  # the train's reference motion along the track
-    spin_nodes: list[int]  # one per wheelset with a drive, else none
+    spin_nodes: list[int]  # one per wheelset when the spins are free (solver.wheelset_spin, a drive), else none
     status: dict = field(default_factory=lambda: {"stop": None})
     keep_alive: list = field(default_factory=list)
 
@@ -159,10 +159,9 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
     spin_free = not floor and (drive or sc.solver.wheelset_spin == "free")  # the floor: no user functions
     spin_nodes, spin_loads, bogie_torques = [], [], []
     f_tread = tread_forces(sc)  # [N] per wheelset, times the drive factor
-    if spin_free:  # each wheelset on its own spin DOF
-        spin_nodes, spin_loads = add_spin(mbs, v.wheelset.inertia_yy, f_tread, r0)
     hold = spin_free and not drive  # free spins at constant speed: the traction holds the speed
-    if spin_free:  # driven/braked at the treads; the bogie frames take the reaction torques
+    if spin_free:  # each wheelset on its own spin DOF, driven/braked at the treads; the bogie frames take the reactions
+        spin_nodes, spin_loads = add_spin(mbs, v.wheelset.inertia_yy, len(ws_nodes))
         for car in cars:
             for b, _ in car.bogies:
                 mb = mbs.AddMarker(MarkerBodyRigid(bodyNumber=b, localPosition=[0.0, 0.0, 0.0]))

@@ -47,13 +47,13 @@ class Motion:
 
     def speed(self, t):
         """[m/s]"""
-        if self.a == 0.0:
-            return self.v0 + 0.0 * np.asarray(t, dtype=float) if np.ndim(t) else self.v0
+        if self.constant:
+            return np.full(np.shape(t), self.v0) if np.ndim(t) else self.v0
         return self.v0 + self.a * self._f1(np.asarray(t, dtype=float) - self.t0)
 
     def distance(self, t):
         """Distance run since t = 0 [m]."""
-        if self.a == 0.0:
+        if self.constant:
             return self.v0 * (t if np.ndim(t) == 0 else np.asarray(t, dtype=float))
         t = np.asarray(t, dtype=float)
         return self.v0 * t + self.a * self._f2(t - self.t0)

@@ -14,6 +14,7 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
 
+from .motion import reference_motion
 from .units import GRAVITY, parse
 
 
@@ -535,8 +536,6 @@ class Scenario(Strict):
     @model_validator(mode="after")
     def _keeps_rolling(self):
         if self.drive is not None:
-            from .motion import reference_motion  # sim.motion reads the scenario's masses
-
             end = reference_motion(self).speed(self.solver.end_time)
             if end < MIN_DRIVE_SPEED:
                 raise ValueError(

@@ -15,7 +15,7 @@ from pathlib import Path
 import exudyn as exu
 import numpy as np
 
-from .metrics import LOWER_IS_WORSE, compute_metrics, wheel_forces
+from .metrics import compute_metrics, wheel_forces, worst_index
 from .params import Scenario, apply_scenario_design
 
 # Bump when the model's physics change, or when a parameter's default changes: both invalidate
@@ -109,8 +109,7 @@ def _metrics(built, sc: Scenario, forces: dict, t: np.ndarray, q: np.ndarray) ->
     out["metrics"], out["max_location"] = {}, {}
     for key in per[0]["metrics"]:
         values = [r["metrics"][key] for r in per]
-        pick = min if key in LOWER_IS_WORSE else max
-        i = values.index(pick(values))
+        i = worst_index(key, values)
         out["metrics"][key] = values[i]
         loc = dict(per[i]["max_location"][key])
         loc["car"] = built.car_names[i]

@@ -4,6 +4,7 @@ schema's bounds of the field it replaces (a transformed scenario cannot bypass t
 
 from __future__ import annotations
 
+from .motion import reference_motion
 from .params import CurveLayout, Scenario, Solver, WindHistory, check_constraints
 
 
@@ -38,8 +39,6 @@ def with_speed(sc: Scenario, speed: float) -> Scenario:
         route = lay.approach + lay.transition_in + lay.circle + 0.5 * lay.transition_out + train_length(sc)
         end = route / speed
         if sc.drive is not None:  # braking or accelerating: the time the reference motion takes for the route
-            from .motion import reference_motion
-
             end = reference_motion(out).time_at(route, 4.0 * end)
         check_constraints(Solver, "end_time", end)
         out = out.model_copy(update={"solver": sc.solver.model_copy(update={"end_time": end})})

@@ -10,8 +10,8 @@ Normal: Hertz N = C_H·δn^1.5 + damping, never negative (the wheel may lift off
 Tangential: Kalker's linear theory with creep coefficients scaled by the contact area
 (ab ∝ N^(2/3) ∝ δn), saturated by Shen–Hedrick–Elkins (1983):
 F = μN(x − x²/3 + x³/27) for x = F'/(μN) ≤ 3, else μN. Spin moment is neglected.
-Creepages (track-following frame, wheel spin V/r0 + θ̇: θ̇ the spin's own rate when the
-wheelsets spin freely under a drive, else 0):
+Creepages (track-following frame, wheel spin V/r0 + θ̇: θ̇ the spin coordinate's rate when the
+wheelsets spin freely, 0 when the spin is fixed):
 ξx = (ẋ − σ b ψ̇ − V Δr/r0 − r θ̇)/V − σ b κ, ξy = (ẏ − ẏ_rail + r φ̇ − Vψ)/(V cos δ),
 φ = (ψ̇ cos δ − σ V sin δ/r0)/V + κ cos δ; κ [1/m] is the track curvature (positive to the
 left): on a curve the frame turns at Vκ, so the outer wheel travels farther than the inner.
@@ -257,9 +257,8 @@ def wheel_forces_series(q, v, spind, speed, now, rate, curv, c, drop, shift0, in
 
 
 def wheel_force(sigma: float, k: ContactConstants, kin: dict, geo: dict, rail: dict) -> dict:
-    """The kernel on named values (floats): kin xd, z, roll, yaw, yd, zd, rolld, yawd, optional
-    spind; geo rise,
-    sin_delta, cos_delta, dr, e; rail z, zd, yd and optional kappa. Returns Fx … Mz, N."""
+    """The kernel on named values (floats): kin xd, z, roll, yaw, yd, zd, rolld, yawd and optional
+    spind; geo rise, sin_delta, cos_delta, dr, e; rail z, zd, yd and optional kappa. Returns Fx … Mz, N."""
     out = wheel_kernel(
         float(sigma), k.vector(), kin["z"], kin["roll"], kin["yaw"], kin["xd"], kin["yd"], kin["zd"], kin["rolld"],
         kin["yawd"], kin.get("spind", 0.0), geo["rise"], geo["sin_delta"], geo["cos_delta"], geo["dr"], geo["e"],

@@ -78,9 +78,9 @@ def lock_pitch(mbs, nodes: list[int]) -> None:
         mbs.AddObject(CoordinateConstraint(markerNumbers=[gmarker, mpitch]))
 
 
-def add_spin(mbs, inertia: float, tread_forces, r0: float) -> tuple[list[int], list[int]]:
-    """A spin coordinate θ [rad] (beyond the rolling V/r0·t) for each wheelset, with the
-    wheelset's ``inertia`` I_yy [kg·m²] and a torque load each: returns (nodes, loads)."""
+def add_spin(mbs, inertia: float, n: int) -> tuple[list[int], list[int]]:
+    """A spin coordinate θ [rad] (beyond the rolling V/r0·t) for each of ``n`` wheelsets, with
+    the wheelset's ``inertia`` I_yy [kg·m²] and a torque load each: returns (nodes, loads)."""
     nodes = [
         mbs.AddNode(
             NodeGenericODE2(
@@ -90,7 +90,7 @@ def add_spin(mbs, inertia: float, tread_forces, r0: float) -> tuple[list[int], l
                 initialCoordinates_t=[0.0],
             )  # fmt: skip
         )
-        for _ in tread_forces
+        for _ in range(n)
     ]
     mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=np.eye(len(nodes)) * inertia))
     markers = [mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n, coordinate=0)) for n in nodes]
