@@ -19,7 +19,6 @@ Usage: python benchmarks/bench_repeatability.py [--config configs/paper.yaml] [-
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
@@ -29,6 +28,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from benchmarks.runcache import RunCache  # noqa: E402
 from pipeline.config import load  # noqa: E402
 from sampling.lhs import latin_hypercube  # noqa: E402
 from sampling.realisations import with_track_seed  # noqa: E402
@@ -95,23 +95,15 @@ def main() -> None:
     X = latin_hypercube(space, args.designs, seed=exp.sampling.seed)
     jobs = {("bench", s): space.to_si(space.benchmark()) for s in bench_seeds}
     jobs.update({(f"lhs{i}", s): space.to_si(x) for i, x in enumerate(X) for s in seeds})
-    cache = Path(args.cache)
-    cache.parent.mkdir(parents=True, exist_ok=True)
-    done = {}
-    if cache.exists():
-        for line in cache.read_text().splitlines():
-            e = json.loads(line)
-            done[(e["design"], e["seed"])] = e
+    cache = RunCache(args.cache, key=lambda e: (e["design"], e["seed"]))
+    done = cache.rows
     todo = [k for k in jobs if k not in done]
     print(f"{len(jobs)} runs, {len(todo)} to simulate ({args.workers} workers)", flush=True)
-    with ProcessPoolExecutor(args.workers) as pool, cache.open("a") as f:
+    with ProcessPoolExecutor(args.workers) as pool:
         futs = {pool.submit(run_one, args.config, {k: float(v) for k, v in jobs[k].items()}, k[1]): k for k in todo}
         for fut in as_completed(futs):
             key = futs[fut]
-            e = {"design": key[0], "seed": key[1], **fut.result()}
-            done[key] = e
-            f.write(json.dumps(e) + "\n")
-            f.flush()
+            cache.add({"design": key[0], "seed": key[1], **fut.result()})
     failed = [k for k, e in done.items() if k in jobs and e["status"] != "ok"]
     if failed:
         print(f"{len(failed)} runs failed: {[(k, done[k]['reason']) for k in failed][:5]}")

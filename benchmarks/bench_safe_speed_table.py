@@ -17,7 +17,6 @@ Usage: python benchmarks/bench_safe_speed_table.py [--config configs/curve.yaml]
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from pathlib import Path
@@ -25,6 +24,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from benchmarks.runcache import RunCache  # noqa: E402
 from optimise.speedlimit import Criterion, safe_speed  # noqa: E402
 from pipeline.config import load  # noqa: E402
 from sampling.executors import LocalPool  # noqa: E402
@@ -47,13 +47,8 @@ def main() -> None:
     a = ap.parse_args()
     radii = [int(r) for r in a.radii.split(",")]
     winds = [float(w) for w in a.winds.split(",")]
-    cache = Path(a.cache)
-    cache.parent.mkdir(parents=True, exist_ok=True)
-    done = {}
-    if cache.exists():
-        for line in cache.read_text().splitlines():
-            row = json.loads(line)
-            done[row["key"]] = row
+    cache = RunCache(a.cache)
+    done = cache.rows
     pool = LocalPool(a.workers)
     try:
         for r in radii:
@@ -81,9 +76,7 @@ def main() -> None:
                         "simulations": len(res["evaluations"]),
                         "wall_s": time.perf_counter() - t0,
                     }
-                    done[key] = row
-                    with cache.open("a") as f:
-                        f.write(json.dumps(row) + "\n")
+                    cache.add(row)
                     print(f"R {r} m, {w:g} m/s, {crit}: safe {row['safe_kmh']} km/h ({row['simulations']} runs, "
                           f"{row['wall_s']:.0f} s)", flush=True)  # fmt: skip
     finally:

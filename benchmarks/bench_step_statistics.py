@@ -21,7 +21,6 @@ Usage: python benchmarks/bench_step_statistics.py [--config configs/paper_robust
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
@@ -31,6 +30,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from benchmarks.runcache import RunCache  # noqa: E402
 from pipeline.config import load  # noqa: E402
 from sampling.realisations import paired_difference, with_track_seed  # noqa: E402
 from sim.metrics import METRIC_KEYS  # noqa: E402
@@ -72,25 +72,17 @@ def main() -> None:
         if not a.set:
             raise SystemExit("one step: give --set to compare a model option with the plain model")
         variants = [(steps[0], base + tuple(a.set)), (steps[0], base)]
-    cache = Path(a.cache)
-    cache.parent.mkdir(parents=True, exist_ok=True)
+    cache = RunCache(a.cache)
+    done = cache.rows
 
     key = lambda v, seed: f"{a.config}|{v[0]:.6g}|{seed}" + "".join(f"|{x}" for x in v[1])  # noqa: E731
     label = lambda v: f"{v[0] * 1e3:g} ms" + (" +set" if len(v[1]) > len(base) else "")  # noqa: E731
-    done = {}
-    if cache.exists():
-        for line in cache.read_text().splitlines():
-            row = json.loads(line)
-            done[row["key"]] = row
     todo = [(v, seed) for v in variants for seed in seeds if key(v, seed) not in done]
-    with ProcessPoolExecutor(a.workers) as pool, cache.open("a") as f:
+    with ProcessPoolExecutor(a.workers) as pool:
         futs = {pool.submit(run_one, a.config, v[0], seed, v[1]): (v, seed) for v, seed in todo}
         for fut in as_completed(futs):
             v, seed = futs[fut]
-            row = {"key": key(v, seed), **fut.result()}
-            done[row["key"]] = row
-            f.write(json.dumps(row) + "\n")
-            f.flush()
+            cache.add({"key": key(v, seed), **fut.result()})
     runs = {v: [done[key(v, seed)] for seed in seeds] for v in variants}
     bad = [(label(v), r["reason"]) for v in variants for r in runs[v] if r["status"] != "ok"]
     if bad:

@@ -16,7 +16,6 @@ Usage: python benchmarks/calibrate_roughness.py [--config configs/paper.yaml] [-
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -26,6 +25,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from benchmarks.runcache import RunCache  # noqa: E402
 from pipeline.config import load  # noqa: E402
 from sampling.realisations import with_track_seed  # noqa: E402
 from sim.metrics import METRIC_KEYS  # noqa: E402
@@ -54,23 +54,15 @@ class Runs:
     """Cached runs (JSON lines): a killed calibration resumes, a repeated one costs nothing."""
 
     def __init__(self, path: Path, config: str, pool: ProcessPoolExecutor):
-        self.path, self.config, self.pool = path, config, pool
-        self.rows = {}
-        if path.exists():
-            for line in path.read_text().splitlines():
-                row = json.loads(line)
-                self.rows[row["key"]] = row
+        self.cache, self.config, self.pool = RunCache(path), config, pool
 
     def at(self, scale: float, seeds: list[int]) -> list[dict]:
         key = lambda s: f"{self.config}|{scale:.6g}|{s}"  # noqa: E731
-        todo = [s for s in seeds if key(s) not in self.rows]
+        todo = [s for s in seeds if key(s) not in self.cache]
         futs = {s: self.pool.submit(run_one, self.config, scale, s) for s in todo}
-        with self.path.open("a") as f:
-            for s, fut in futs.items():
-                row = {"key": key(s), "scale": scale, "seed": s, **fut.result()}
-                self.rows[row["key"]] = row
-                f.write(json.dumps(row) + "\n")
-        return [self.rows[key(s)] for s in seeds]
+        for s, fut in futs.items():
+            self.cache.add({"key": key(s), "scale": scale, "seed": s, **fut.result()})
+        return [self.cache[key(s)] for s in seeds]
 
 
 def mean_metric(runs: list[dict], metric: str) -> float:
@@ -94,7 +86,6 @@ def main() -> None:
     a = ap.parse_args()
     seeds = [int(s) for s in a.seeds.split(",")]
     cache = Path(a.cache)
-    cache.parent.mkdir(parents=True, exist_ok=True)
     with ProcessPoolExecutor(a.workers) as pool:
         runs = Runs(cache, a.config, pool)
         f = lambda s: mean_metric(runs.at(s, seeds), a.target_metric) - a.target  # noqa: E731
