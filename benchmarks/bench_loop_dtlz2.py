@@ -34,7 +34,7 @@ from optimise.loop import LoopSettings, optimise_on, optimistic_pool, polished, 
 from optimise.testproblems import ShiftedProblem  # noqa: E402
 from sampling.designspace import DesignSpace, Variable  # noqa: E402
 from sampling.lhs import latin_hypercube  # noqa: E402
-from surrogate.model import Settings, Surrogate  # noqa: E402
+from surrogate.model import Settings, create  # noqa: E402
 
 
 def GD(pf: np.ndarray):
@@ -113,7 +113,7 @@ def run(
     )
     out, met, c = {}, None, 0
     while True:
-        model = Surrogate(s, space.names, [f"f{i}" for i in range(5)], prob.lower, prob.upper).fit(X, Y)
+        model = create(s, space.names, [f"f{i}" for i in range(5)], prob.lower, prob.upper).fit(X, Y)
         front = optimise_on(model, prob.lower, prob.upper, np.full(5, 3.0), ls, c, X_train=X, Y_train=Y)
         n = len(X)
         for mark in (300, budget):  # the front of the surrogate trained on the first `mark` evaluations

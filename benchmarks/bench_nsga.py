@@ -21,7 +21,7 @@ sys.path.insert(0, str(ROOT))
 from optimise.nsga import run_nsga3  # noqa: E402
 from optimise.problem import SurrogateProblem  # noqa: E402
 from optimise.testproblems import ShiftedProblem  # noqa: E402
-from surrogate.model import Settings, Surrogate  # noqa: E402
+from surrogate.model import Settings, create  # noqa: E402
 
 
 def main() -> None:
@@ -32,7 +32,7 @@ def main() -> None:
     prob = ShiftedProblem("dtlz2", 9, 5)
     X = np.random.default_rng(0).uniform(prob.lower, prob.upper, (200, 9))
     s = Settings(kind="paper_mlp", hidden=[64, 48, 32], epochs=500, seed=1, output_scales={})
-    model = Surrogate(s, [f"x{i}" for i in range(9)], [f"f{i}" for i in range(5)], prob.lower, prob.upper)
+    model = create(s, [f"x{i}" for i in range(9)], [f"f{i}" for i in range(5)], prob.lower, prob.upper)
     model.fit(X, prob(X))
     import torch
 

@@ -35,7 +35,7 @@ from optimise.problem import nearest_distance  # noqa: E402
 from optimise.testproblems import ShiftedProblem  # noqa: E402
 from sampling.designspace import DesignSpace, Variable  # noqa: E402
 from sampling.lhs import latin_hypercube  # noqa: E402
-from surrogate.model import Settings, Surrogate  # noqa: E402
+from surrogate.model import Settings, create  # noqa: E402
 
 MARKS = (300, 670)
 RULES = ("unpolished", "no guard", "std", "ucb", "data", "data+cut")
@@ -65,7 +65,7 @@ def store_loop(seed: int, ensemble: int, store: Path) -> None:
     )
     c = 0
     while True:
-        model = Surrogate(s, space.names, [f"f{i}" for i in range(5)], prob.lower, prob.upper).fit(X, Y)
+        model = create(s, space.names, [f"f{i}" for i in range(5)], prob.lower, prob.upper).fit(X, Y)
         front = optimise_on(model, prob.lower, prob.upper, LIMITS, ls, c, X_train=X, Y_train=Y)
         if len(X) in MARKS:
             path = store / f"e{ensemble}_s{seed}_{len(X)}.pkl"

@@ -19,8 +19,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from pipeline.config import SurrogateSpec  # noqa: E402
 from sim.metrics import METRIC_KEYS  # noqa: E402
-from surrogate.model import Settings, Surrogate  # noqa: E402
+from surrogate.model import create  # noqa: E402
 from surrogate.quality import cross_validate  # noqa: E402
 
 
@@ -54,25 +55,25 @@ def main() -> None:
         f"{args.folds}-fold CV"
     )
     variants = {
-        "paper MLP": Settings(kind="paper_mlp", hidden=[64, 48, 32], epochs=3000, seed=7),
-        "paper MLP, z-scored targets": Settings(
+        "paper MLP": SurrogateSpec(kind="paper_mlp", hidden=[64, 48, 32], epochs=3000, seed=7).settings(),
+        "paper MLP, z-scored targets": SurrogateSpec(
             kind="paper_mlp", hidden=[64, 48, 32], epochs=3000, seed=7, standardise_outputs=True
-        ),
-        "ensemble of 5, z-scored": Settings(
+        ).settings(),
+        "ensemble of 5, z-scored": SurrogateSpec(
             kind="ensemble", hidden=[64, 48, 32], epochs=3000, seed=7, ensemble_size=5, standardise_outputs=True
-        ),
-        "Gaussian process": Settings(kind="gp", seed=7),
+        ).settings(),
+        "Gaussian process": SurrogateSpec(kind="gp", seed=7).settings(),
     }
     header = "".join(f"{k[:14]:>16s}" for k in METRIC_KEYS)
     print(f"{'':32s}{header}")
     for label, s in variants.items():
         t0 = time.perf_counter()
-        q = cross_validate(lambda s=s: Surrogate(s, names, list(METRIC_KEYS), lo, hi), X, Y, args.folds, seed=1)
+        q = cross_validate(lambda s=s: create(s, names, list(METRIC_KEYS), lo, hi), X, Y, args.folds, seed=1)
         wall = time.perf_counter() - t0
         r2 = "".join(f"{q['r2'][k]:16.3f}" for k in METRIC_KEYS)
         mre = "".join(f"{q['mean_relative_error_pct'][k]:15.2f}%" for k in METRIC_KEYS)
         print(f"{label + ' R²':32s}{r2}\n{label + ' mean rel. error':32s}{mre}   ({wall:.0f} s)")
-    m = Surrogate(variants["paper MLP"], names, list(METRIC_KEYS), lo, hi).fit(X, Y)
+    m = create(variants["paper MLP"], names, list(METRIC_KEYS), lo, hi).fit(X, Y)
     Xb = np.random.default_rng(3).uniform(lo, hi, (100_000, len(lo)))
     import torch
 

@@ -129,7 +129,9 @@ _SURROGATE = SurrogateSettings()  # the defaults live once, in surrogate.setting
 
 class SurrogateSpec(Strict):
     """The surrogate's settings as the config gives them (surrogate.settings.Settings, validated);
-    every default is Settings' own."""
+    every default is Settings' own, except the paper's choices for the crosswind metrics, which only
+    this schema knows: Q/P capped at ``qp_cap``, forces divided by ``output_scales`` (P_lim / 200 kN,
+    H / 150 kN), ``log_qp`` (see :meth:`settings`)."""
 
     kind: Literal["paper_mlp", "ensemble", "gp"] = _SURROGATE.kind
     hidden: list[int] = Field(default_factory=lambda: list(_SURROGATE.hidden), min_length=1)
@@ -143,15 +145,18 @@ class SurrogateSpec(Strict):
     validation_fraction: float = Field(_SURROGATE.validation_fraction, ge=0, lt=1)
     patience: int = Field(_SURROGATE.patience, ge=1)
     ensemble_size: int = Field(_SURROGATE.ensemble_size, ge=1)
-    qp_cap: float = Field(_SURROGATE.qp_cap, gt=0)
-    output_scales: dict[str, float] = Field(default_factory=lambda: dict(_SURROGATE.output_scales))
+    qp_cap: float = Field(1.5, gt=0, description="Q/P clipped here before fitting (spikes as P -> 0 would wreck it)")
+    output_scales: dict[str, float] = Field(
+        default_factory=lambda: {"vertical_force_kN": 200.0, "wheelset_lateral_force_kN": 150.0},
+        description="fixed divisor per metric (the paper's output scaling); 1 for the others",
+    )
     cv_folds: int = Field(_SURROGATE.cv_folds, ge=2)
     seed: int = _SURROGATE.seed
     threads: int = Field(_SURROGATE.threads, ge=1)
     standardise_outputs: bool = Field(
         _SURROGATE.standardise_outputs, description="z-score targets (False: paper's fixed scales)"
     )
-    log_qp: bool = Field(_SURROGATE.log_qp, description="fit log(Q/P) instead of Q/P")
+    log_qp: bool = Field(False, description="fit log(Q/P) instead of Q/P")
     gp_hyper_max: int | None = Field(
         _SURROGATE.gp_hyper_max,
         ge=10,
@@ -167,6 +172,13 @@ class SurrogateSpec(Strict):
         if bad:
             raise ValueError(f"output_scales: unknown metrics {bad}; known {list(METRICS)}")
         return self
+
+    def settings(self) -> SurrogateSettings:
+        """The surrogate's own settings: the Q/P choices given by the metric's name."""
+        d = self.model_dump()
+        qp_cap, log_qp = d.pop("qp_cap"), d.pop("log_qp")
+        qp = "derailment_coefficient"
+        return SurrogateSettings(**d, output_caps={qp: qp_cap}, log_outputs=[qp] if log_qp else [])
 
 
 class DecisionSpec(Strict):

@@ -25,7 +25,7 @@ from sim.wind import describe as describe_wind
 from . import figures
 from .histories import load_history
 from .provenance import versions
-from .stages import load_front_file
+from .stages import load_front_file, load_surrogate
 
 
 class _Doc:
@@ -225,7 +225,7 @@ def _verification(doc, chosen: dict | None, rob) -> None:
 
 
 def build_report(study) -> Path:
-    from surrogate.model import Surrogate
+    from surrogate.model import ModelMismatchError
 
     store, exp, sp = study.store, study.exp, study.space
     out = store.subdir("report")
@@ -352,7 +352,10 @@ def build_report(study) -> Path:
         last = cycles[-1]
         # the front the design was chosen from (the polished one with optimiser.polish: final)
         front = load_front_file(store.root / ((chosen or {}).get("front_path") or last["front_path"]))
-        model = Surrogate.load(store.root / last["surrogate_path"], names_in=sp.names, lower=sp.lower, upper=sp.upper)
+        try:
+            model = load_surrogate(study, store.root / last["surrogate_path"])
+        except ModelMismatchError as exc:
+            doc.para(f"The sensitivity figure is left out: {exc}.")
         doc.heading("Pareto front")
         if "_polished" in str((chosen or {}).get("front_path")):
             raw = load_front_file(store.root / last["front_path"])["X"]  # the polish keeps each point's row

@@ -22,7 +22,8 @@ from sampling.lhs import latin_hypercube, quality
 from sampling.runner import run_batch
 from sim.metrics import METRIC_KEYS
 from sim.parts.bodies import static_wheel_load
-from surrogate.model import Settings, Surrogate
+from surrogate import model as surrogates
+from surrogate.model import ModelMismatchError, Settings, Surrogate
 from surrogate.quality import cross_validate
 
 from .config import Loaded
@@ -191,13 +192,18 @@ def training_data(study: Study, rows: list[dict] | None = None) -> tuple[np.ndar
 
 
 def surrogate_settings(study: Study) -> Settings:
-    return Settings(**study.exp.surrogate.model_dump())
+    return study.exp.surrogate.settings()
 
 
 def make_surrogate(study: Study) -> Surrogate:
-    return Surrogate(
-        surrogate_settings(study), study.space.names, list(METRIC_KEYS), study.space.lower, study.space.upper
-    )
+    sp = study.space
+    return surrogates.create(surrogate_settings(study), sp.names, list(METRIC_KEYS), sp.lower, sp.upper, sp.log)
+
+
+def load_surrogate(study: Study, path: Path) -> Surrogate:
+    """A surrogate stored by this study, checked against its design space."""
+    sp = study.space
+    return surrogates.load(path, names_in=sp.names, lower=sp.lower, upper=sp.upper, log=sp.log)
 
 
 def stage_train(study: Study, cycle: int | None = None) -> dict:
@@ -222,8 +228,8 @@ def stage_train(study: Study, cycle: int | None = None) -> dict:
 class StoreRecorder:
     """The loop's persistence, over the run store."""
 
-    def __init__(self, study: Study):
-        self.study = study
+    def __init__(self, study: Study, log=print):
+        self.study, self.log = study, log
 
     def training_data(self):
         return training_data(self.study)
@@ -253,9 +259,11 @@ class StoreRecorder:
         path = self.study.store.root / rec["surrogate_path"]
         if not path.exists() or "loop_cycle" not in path.name:
             return None
-        return Surrogate.load(
-            path, names_in=self.study.space.names, lower=self.study.space.lower, upper=self.study.space.upper
-        )
+        try:
+            return load_surrogate(self.study, path)
+        except ModelMismatchError as exc:  # stored by an older version: the cycle retrains it (seeded, the same data)
+            self.log(f"cycle {cycle}: {exc}")
+            return None
 
     def save_surrogate(self, cycle, model) -> str:
         path = model.save(self._model_path(cycle), extra={"config_hash": self.study.loaded.config_hash})
@@ -316,7 +324,7 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
         return metric_array(study.store.by_ids(simulate_designs(study, Xk, origin, cycle, executor)))
 
     s = loop_settings(study)
-    rec = StoreRecorder(study)
+    rec = StoreRecorder(study, log)
     sp = study.exp.surrogate
 
     def assess(X, Y):

@@ -47,6 +47,11 @@ class DesignSpace:
         return np.array([v.upper for v in self.variables])
 
     @property
+    def log(self) -> np.ndarray:
+        """(d,) bool: the variables sampled (and modelled) in log space."""
+        return np.array([v.log for v in self.variables], dtype=bool)
+
+    @property
     def dim(self) -> int:
         return len(self.variables)
 

@@ -1,31 +1,128 @@
-"""The paper's network: fully connected, hidden layers of different widths with tanh,
-softplus, sigmoid; scalers held as buffers so they are saved with the weights."""
+"""Neural-network surrogates: the paper's MLP (one network) and a deep ensemble of them.
+
+The paper's network is fully connected, hidden layers of different widths with tanh, softplus,
+sigmoid, trained with RMSprop on MSE with early stopping on a validation split. The input
+mapping (unit cube, log where the variable is log-scaled) is held as buffers, so it is saved
+with the weights. An ensemble trains ``ensemble_size`` networks from seeds ``seed + 1000 k`` and
+predicts their mean, with their spread as the std.
+"""
 
 from __future__ import annotations
 
+from pathlib import Path
+
+import numpy as np
 import torch
 from torch import nn
+
+from .base import SurrogateBase
+from .settings import Settings
+from .transforms import UnitCube
 
 ACTIVATIONS = {"tanh": nn.Tanh, "softplus": nn.Softplus, "sigmoid": nn.Sigmoid, "relu": nn.ReLU, "silu": nn.SiLU}
 
 
 class MLP(nn.Module):
-    """x (n, d) in design units -> y (n, m) network targets (scaled metrics)."""
+    """x (n, d) in design units -> y (n, m) network targets."""
 
-    def __init__(
-        self, d_in: int, d_out: int, hidden: list[int], activations: list[str], lower: torch.Tensor, upper: torch.Tensor
-    ):
+    def __init__(self, d_out: int, hidden: list[int], activations: list[str], cube: UnitCube):
         super().__init__()
         layers: list[nn.Module] = []
-        width = d_in
+        width = len(cube.lower)
         for h, act in zip(hidden, activations, strict=True):
             layers += [nn.Linear(width, h), ACTIVATIONS[act]()]
             width = h
         layers.append(nn.Linear(width, d_out))
         self.net = nn.Sequential(*layers)
-        self.register_buffer("lower", lower.clone().to(torch.float64))
-        self.register_buffer("upper", upper.clone().to(torch.float64))
+        a, b = cube.warped_bounds()
+        self.register_buffer("lower", torch.as_tensor(a, dtype=torch.float64))
+        self.register_buffer("upper", torch.as_tensor(b, dtype=torch.float64))
+        self.register_buffer("log", torch.as_tensor(cube.log, dtype=torch.bool))
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
+        if bool(self.log.any()):
+            x = x.clone()
+            x[:, self.log] = torch.log(x[:, self.log])
         u = (x - self.lower) / (self.upper - self.lower)
         return self.net(u)
+
+
+def train_network(x: np.ndarray, t: np.ndarray, s: Settings, seed: int, cube: UnitCube) -> tuple[MLP, dict]:
+    """One network on designs x (n, d) and targets t (n, m): RMSprop, MSE, early stopping on a
+    seeded validation split (none below 10 samples: then on the training loss)."""
+    torch.manual_seed(seed)
+    gen = np.random.default_rng(seed)
+    n = len(x)
+    idx = gen.permutation(n)
+    n_val = int(round(s.validation_fraction * n)) if n >= 10 else 0
+    val, tr = idx[:n_val], idx[n_val:]
+    X = torch.as_tensor(x, dtype=torch.float64)
+    T = torch.as_tensor(t, dtype=torch.float64)
+    net = MLP(t.shape[1], list(s.hidden), list(s.activations), cube).to(torch.float64)
+    opt = torch.optim.RMSprop(net.parameters(), lr=s.learning_rate, alpha=s.rho)
+    loss_fn = nn.MSELoss()
+    best, best_state, since = float("inf"), None, 0
+    bs = s.batch_size or len(tr)
+    epochs_run = 0
+    for _ in range(s.epochs):
+        epochs_run += 1
+        perm = tr[gen.permutation(len(tr))] if bs < len(tr) else tr
+        for start in range(0, len(perm), bs):
+            b = perm[start : start + bs]
+            opt.zero_grad()
+            loss = loss_fn(net(X[b]), T[b])
+            loss.backward()
+            opt.step()
+        with torch.no_grad():
+            monitor = loss_fn(net(X[val]), T[val]).item() if n_val else loss_fn(net(X[tr]), T[tr]).item()
+        if monitor < best - 1e-12:
+            best, since = monitor, 0
+            best_state = {k: v.clone() for k, v in net.state_dict().items()}
+        else:
+            since += 1
+            if since >= s.patience:
+                break
+    if best_state is not None:
+        net.load_state_dict(best_state)
+    return net, {"epochs": epochs_run, "best_monitor_loss": best, "validation_points": int(n_val)}
+
+
+class NetworkSurrogate(SurrogateBase):
+    """``paper_mlp`` (one network) or ``ensemble`` (``ensemble_size`` networks, std = their spread)."""
+
+    def fit(self, X, Y) -> NetworkSurrogate:
+        t = self._targets(X, Y)
+        s = self.settings
+        torch.set_num_threads(s.threads)
+        k = s.ensemble_size if s.kind == "ensemble" else 1
+        self.members_, self.train_info_ = [], []
+        for m in range(k):
+            net, info = train_network(np.asarray(X, dtype=float), t, s, s.seed + 1000 * m, self.cube)
+            self.members_.append(net.eval())
+            self.train_info_.append(info)
+        return self
+
+    def predict(self, X):
+        """Mean and (ensemble) std of the outputs, (n, m) each, in their units; std None for one network."""
+        X = self._checked(X)
+        with torch.no_grad():
+            xt = torch.as_tensor(X, dtype=torch.float64)
+            preds = self.outputs.inverse(np.stack([m(xt).numpy() for m in self.members_]))[0]
+        return preds.mean(axis=0), (preds.std(axis=0) if len(preds) > 1 else None)
+
+    def save(self, path, extra=None) -> Path:
+        path = Path(path)
+        torch.save({"meta": self.meta(extra), "members": [m.state_dict() for m in self.members_]}, path)
+        return path
+
+    @classmethod
+    def read(cls, path: Path, names_in, lower, upper, log=None) -> NetworkSurrogate:
+        blob = torch.load(path, weights_only=True)
+        obj = cls.restored(blob["meta"], path, names_in, lower, upper, log)
+        s = obj.settings
+        obj.members_ = []
+        for sd in blob["members"]:
+            net = MLP(len(obj.names_out), list(s.hidden), list(s.activations), obj.cube).to(torch.float64)
+            net.load_state_dict(sd)
+            obj.members_.append(net.eval())
+        return obj

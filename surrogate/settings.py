@@ -1,4 +1,8 @@
-"""The surrogate's settings (no torch here: the config schema takes its defaults from them)."""
+"""The surrogate's settings (no torch here: the config schema takes its defaults from them).
+
+Nothing here knows the crosswind metrics: which output is capped, scaled or fitted in log space is
+given by name (the pipeline's config maps the paper's choices onto these fields).
+"""
 
 from __future__ import annotations
 
@@ -17,13 +21,11 @@ class Settings:
     validation_fraction: float = 0.2
     patience: int = 300
     ensemble_size: int = 5
-    qp_cap: float = 1.5
-    output_scales: dict[str, float] = field(
-        default_factory=lambda: {"vertical_force_kN": 200.0, "wheelset_lateral_force_kN": 150.0}
-    )
+    output_caps: dict[str, float] = field(default_factory=dict)  # {output: cap}: the output clipped there first
+    output_scales: dict[str, float] = field(default_factory=dict)  # {output: divisor}, 1 for the others
+    log_outputs: list[str] = field(default_factory=list)  # outputs fitted as log y (after the cap and scale)
     cv_folds: int = 5
     seed: int = 1
     threads: int = 1
-    standardise_outputs: bool = False  # False = the paper's fixed output scales only
-    log_qp: bool = False  # fit log(Q/P) instead of Q/P (after the cap)
+    standardise_outputs: bool = False  # z-score the targets last (False: the fixed scales only)
     gp_hyper_max: int | None = None  # gp: kernel hyperparameters fitted on at most this many samples (None: all)

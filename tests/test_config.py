@@ -107,7 +107,12 @@ def test_each_setting_is_written_once():
     from pipeline.stages import loop_settings
     from surrogate.settings import Settings
 
-    assert SurrogateSpec().model_dump() == dataclasses.asdict(Settings())
+    metric_specific = {"output_caps", "output_scales", "log_outputs"}  # named by metric: only the config knows
+    mine = dataclasses.asdict(SurrogateSpec().settings())
+    assert {k: v for k, v in mine.items() if k not in metric_specific} == {
+        k: v for k, v in dataclasses.asdict(Settings()).items() if k not in metric_specific
+    }
+    assert mine["output_caps"] == {"derailment_coefficient": 1.5} and mine["log_outputs"] == []
     exp = load(CONFIGS / "paper_guarded.yaml").experiment
     s = loop_settings(type("Study", (), {"exp": exp})())
     o = exp.optimiser

@@ -6,7 +6,7 @@ from optimise.decision import choose, hypervolume
 from optimise.infill import select
 from optimise.loop import LoopSettings, run_loop
 from optimise.testproblems import ShiftedProblem
-from surrogate.model import Settings, Surrogate
+from surrogate.model import Settings, create
 
 # results pass through trained networks: CI runs these again under other SIMD kernels (.ci/run)
 pytestmark = pytest.mark.numerics
@@ -164,7 +164,7 @@ def _setup(max_cycles=6, fail_every=0):
         st = Settings(
             kind="paper_mlp", hidden=[32, 24], activations=["tanh", "softplus"], epochs=800, seed=2, output_scales={}
         )
-        return Surrogate(st, [f"x{i}" for i in range(9)], names, prob.lower, prob.upper)
+        return create(st, [f"x{i}" for i in range(9)], names, prob.lower, prob.upper)
 
     return prob, rec, evaluator, s, make
 
@@ -341,7 +341,7 @@ def test_optimistic_infill_takes_half_from_the_lower_confidence_bound_pool():
             output_scales={},
             ensemble_size=3,
         )
-        return Surrogate(st, [f"x{i}" for i in range(9)], [f"m{i}" for i in range(5)], prob.lower, prob.upper)
+        return create(st, [f"x{i}" for i in range(9)], [f"m{i}" for i in range(5)], prob.lower, prob.upper)
 
     s = replace(s, infill_strategy="optimistic", infill_k=6, population=40, generations=30)
     _loop(prob, rec, evaluator, s, make_ens)

@@ -1,8 +1,9 @@
 import numpy as np
 import pytest
 
-from surrogate.model import ModelMismatchError, Settings, Surrogate
-from surrogate.scaling import scale_inputs, scale_outputs, unscale_inputs, unscale_outputs
+from surrogate.model import ModelMismatchError, Settings, create
+from surrogate.model import load as load_surrogate
+from surrogate.transforms import OutputChain, UnitCube
 
 # results pass through trained networks: CI runs these again under other SIMD kernels (.ci/run)
 pytestmark = pytest.mark.numerics
@@ -28,10 +29,17 @@ def data(n, seed=0):
     return X, smooth(X)
 
 
+# the paper's output transforms (the pipeline's config maps them onto these settings by name)
+PAPER = {
+    "output_caps": {"derailment_coefficient": 1.5},
+    "output_scales": {"vertical_force_kN": 200.0, "wheelset_lateral_force_kN": 150.0},
+}
+
+
 def fit(kind="paper_mlp", n=300, **kw):
     X, Y = data(n)
-    s = Settings(kind=kind, hidden=[32, 24, 16], epochs=kw.pop("epochs", 1500), seed=3, **kw)
-    return Surrogate(s, [f"v{i}" for i in range(9)], NAMES, LO, HI).fit(X, Y)
+    s = Settings(kind=kind, hidden=[32, 24, 16], epochs=kw.pop("epochs", 1500), seed=3, **{**PAPER, **kw})
+    return create(s, [f"v{i}" for i in range(9)], NAMES, LO, HI).fit(X, Y)
 
 
 @pytest.mark.parametrize("standardise, tolerance", [(False, 0.10), (True, 0.03)])
@@ -49,13 +57,57 @@ def test_fits_a_smooth_function_of_nine_variables(standardise, tolerance):
 
 def test_scaling_round_trips_and_caps_qp():
     X, Y = data(20)
-    np.testing.assert_allclose(unscale_inputs(scale_inputs(X, LO, HI), LO, HI), X)
+    cube = UnitCube(LO, HI)
+    np.testing.assert_allclose(cube.from_unit(cube.to_unit(X)), X)
     scales = {"vertical_force_kN": 200.0, "wheelset_lateral_force_kN": 150.0}
     Y[0, 0] = 4.0
-    t = scale_outputs(Y, NAMES, scales, qp_cap=1.5)
+    chain = OutputChain.fitted(NAMES, Y, caps={NAMES[0]: 1.5}, scales=scales)
+    t = chain.forward(Y)
     assert t[0, 0] == 1.5 and t[1, 1] == pytest.approx(Y[1, 1] / 200)
-    back = unscale_outputs(t, NAMES, scales)
+    back, _ = chain.inverse(t)
     np.testing.assert_allclose(back[1:], Y[1:])
+    with pytest.raises(ValueError, match="output_scales.*'P'.*not outputs"):
+        OutputChain.fitted(NAMES, Y, scales={"P": 2.0})
+
+
+def test_every_output_chain_inverts_its_forward_and_carries_the_spread():
+    """Cap aside (not invertible), forward then inverse is the identity for every step and their
+    chain; the inverse's spread is the first-order one: d(e^u) = e^u du, scales multiply."""
+    X, Y = data(30)
+    Y = Y.copy()
+    chain = OutputChain.fitted(
+        NAMES, Y, scales={"vertical_force_kN": 200.0}, log=[NAMES[0], NAMES[4]], standardise=True
+    )
+    t = chain.forward(Y)
+    np.testing.assert_allclose(t.mean(axis=0), 0.0, atol=1e-12)
+    back, _ = chain.inverse(t)
+    np.testing.assert_allclose(back, Y, rtol=1e-12)
+    eps = 1e-7 * np.ones_like(t)
+    lo, hi = chain.inverse(t - eps)[0], chain.inverse(t + eps)[0]
+    _, spread = chain.inverse(t, eps)
+    np.testing.assert_allclose(spread, (hi - lo) / 2, rtol=1e-5)
+    again = OutputChain.from_list(chain.to_list())
+    np.testing.assert_array_equal(again.forward(Y), t)
+
+
+def test_a_log_scaled_input_is_modelled_in_log_space():
+    """The unit cube of a log-scaled variable is uniform in log x (the sampler's mapping): the
+    geometric mean of the bounds maps to 1/2; the network sees that coordinate."""
+    cube = UnitCube(np.array([1.0, 0.0]), np.array([100.0, 1.0]), np.array([True, False]))
+    u = cube.to_unit(np.array([[10.0, 0.25]]))
+    np.testing.assert_allclose(u, [[0.5, 0.25]])
+    np.testing.assert_allclose(cube.from_unit(u), [[10.0, 0.25]])
+    with pytest.raises(ValueError, match="positive lower bound"):
+        UnitCube(np.array([0.0]), np.array([1.0]), np.array([True]))
+    # y = log10(x): linear in the network's input when x is log-scaled, so a small linear-ish fit suffices
+    rng = np.random.default_rng(0)
+    x = np.exp(rng.uniform(0, np.log(100.0), (60, 1)))
+    s = Settings(kind="gp", seed=0)
+    log_model = create(s, ["x"], ["y"], [1.0], [100.0], [True]).fit(x, np.log10(x))
+    lin_model = create(s, ["x"], ["y"], [1.0], [100.0], [False]).fit(x, np.log10(x))
+    assert log_model.gps_[0].kernel_.k1.k2.length_scale > lin_model.gps_[0].kernel_.k1.k2.length_scale
+    xt = np.array([[1.5], [3.0], [50.0]])
+    assert np.abs(log_model.predict(xt)[0] - np.log10(xt)).max() < 1e-3
 
 
 def test_training_is_deterministic():
@@ -68,19 +120,19 @@ def test_save_load_and_refuse_a_model_for_another_design_space(tmp_path):
     m = fit(n=40, epochs=100)
     p = m.save(tmp_path / "m.pt")
     X, _ = data(5, seed=2)
-    again = Surrogate.load(p, names_in=m.names_in, lower=LO, upper=HI)
+    again = load_surrogate(p, names_in=m.names_in, lower=LO, upper=HI)
     np.testing.assert_array_equal(again.predict(X)[0], m.predict(X)[0])
     with pytest.raises(ModelMismatchError, match="trained for variables"):
-        Surrogate.load(p, names_in=m.names_in, lower=LO, upper=HI * 2)
+        load_surrogate(p, names_in=m.names_in, lower=LO, upper=HI * 2)
 
 
 def test_ensemble_std_grows_away_from_the_data():
     rng = np.random.default_rng(0)
     X = rng.uniform(LO, HI / 2, (150, 9))  # data only in the lower half of every variable
     s = Settings(
-        kind="ensemble", hidden=[24, 16], activations=["tanh", "softplus"], epochs=600, ensemble_size=5, seed=1
+        kind="ensemble", hidden=[24, 16], activations=["tanh", "softplus"], epochs=600, ensemble_size=5, seed=1, **PAPER
     )
-    m = Surrogate(s, [f"v{i}" for i in range(9)], NAMES, LO, HI).fit(X, smooth(X))
+    m = create(s, [f"v{i}" for i in range(9)], NAMES, LO, HI).fit(X, smooth(X))
     _, std_in = m.predict(rng.uniform(LO, HI / 2, (100, 9)))
     _, std_out = m.predict(rng.uniform(HI * 0.8, HI, (100, 9)))
     assert (std_out / np.abs(smooth(rng.uniform(HI * 0.8, HI, (100, 9))))).mean() > 2 * (
@@ -104,10 +156,11 @@ def test_log_transformed_qp_predicts_positive_qp(kind):
         activations=["tanh", "softplus"],
         epochs=600,
         seed=1,
-        log_qp=True,
+        log_outputs=["derailment_coefficient"],
         standardise_outputs=True,
+        **PAPER,
     )
-    m = Surrogate(s, [f"v{i}" for i in range(9)], NAMES, LO, HI).fit(X, Y)
+    m = create(s, [f"v{i}" for i in range(9)], NAMES, LO, HI).fit(X, Y)
     Xt, Yt = data(50, seed=5)
     pred, _ = m.predict(Xt)
     assert np.all(pred[:, 0] > 0)
@@ -153,24 +206,24 @@ def test_a_gp_whose_kernel_matrix_is_singular_gets_jitter_instead_of_crashing():
 
 
 def test_a_gp_fit_that_cannot_succeed_raises_one_error_with_the_reason():
-    from surrogate.model import Settings, Surrogate, SurrogateFitError
+    from surrogate.model import Settings, SurrogateFitError, create
 
     X = np.random.default_rng(1).uniform(0, 1, (30, 3))
     Y = np.column_stack([X[:, 0], X[:, 0] ** 2])
     Y[4, 1] = np.nan
-    model = Surrogate(Settings(kind="gp", output_scales={}), ["a", "b", "c"], ["m0", "m1"], np.zeros(3), np.ones(3))
+    model = create(Settings(kind="gp", output_scales={}), ["a", "b", "c"], ["m0", "m1"], np.zeros(3), np.ones(3))
     with pytest.raises(SurrogateFitError, match="output 'm1'.*NaN"):
         model.fit(X, Y)
 
 
 def test_a_gp_on_an_objective_that_ignores_most_inputs_fits_on_a_subset_and_all_samples():
-    from surrogate.model import Settings, Surrogate
+    from surrogate.model import Settings, create
 
     rng = np.random.default_rng(2)
     X = rng.uniform(0, 1, (300, 9))
     Y = np.column_stack([X[:, 0] + 1.0, 2.0 * X[:, 0] ** 2 + 1.0, np.exp(X[:, 1])])
     st = Settings(kind="gp", gp_hyper_max=40, output_scales={}, seed=3)
-    model = Surrogate(st, [f"x{i}" for i in range(9)], ["a", "b", "c"], np.zeros(9), np.ones(9)).fit(X, Y)
+    model = create(st, [f"x{i}" for i in range(9)], ["a", "b", "c"], np.zeros(9), np.ones(9)).fit(X, Y)
     Xt = rng.uniform(0, 1, (50, 9))
     mean, std = model.predict(Xt)
     truth = np.column_stack([Xt[:, 0] + 1.0, 2.0 * Xt[:, 0] ** 2 + 1.0, np.exp(Xt[:, 1])])

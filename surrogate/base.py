@@ -1,0 +1,133 @@
+"""What every surrogate kind shares: the contract, the errors, the checks and the stored metadata.
+
+``fit(X, Y)`` returns the model; ``predict(X)`` -> (mean (n, m), std (n, m) or None) in the
+outputs' own units. X: (n, d) designs in design units; Y: (n, m) outputs in their units.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import platform
+from dataclasses import asdict
+from pathlib import Path
+from typing import Protocol
+
+import numpy as np
+
+from .settings import Settings
+from .transforms import OutputChain, UnitCube
+
+FORMAT = 2  # stored-model format: 2 = named output transforms and the input's log mask (2026-12-17)
+
+
+class ModelMismatchError(ValueError):
+    """A stored surrogate was trained for another design space or output set, or stored in another format."""
+
+
+class SurrogateFitError(RuntimeError):
+    """A surrogate could not be fitted to the data (the message says which output and why)."""
+
+
+class Surrogate(Protocol):
+    settings: Settings
+    names_in: list[str]
+    names_out: list[str]
+    cube: UnitCube
+
+    def fit(self, X: np.ndarray, Y: np.ndarray) -> Surrogate: ...
+    def predict(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]: ...
+    def save(self, path: str | Path, extra: dict | None = None) -> Path: ...
+    def fingerprint(self) -> str: ...
+
+
+class SurrogateBase:
+    """Names, the input cube and the output chain; the checks and metadata every kind stores."""
+
+    def __init__(self, settings: Settings, names_in, names_out, lower, upper, log=None):
+        self.settings = settings
+        self.names_in = list(names_in)
+        self.names_out = list(names_out)
+        self.cube = UnitCube(lower, upper, log)
+
+    @property
+    def lower(self) -> np.ndarray:
+        return self.cube.lower
+
+    @property
+    def upper(self) -> np.ndarray:
+        return self.cube.upper
+
+    def _targets(self, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
+        """Check (X, Y), fit the output chain on Y and return the model's targets."""
+        X, Y = np.asarray(X, dtype=float), np.asarray(Y, dtype=float)
+        self._check_x(X)
+        if Y.ndim != 2 or Y.shape != (len(X), len(self.names_out)):
+            raise ValueError(f"Y must be (n, {len(self.names_out)}), got {Y.shape}")
+        s = self.settings
+        self.outputs = OutputChain.fitted(
+            self.names_out,
+            Y,
+            caps=s.output_caps,
+            scales=s.output_scales,
+            log=s.log_outputs,
+            standardise=s.standardise_outputs,
+        )
+        self.n_train_ = len(X)
+        return self.outputs.forward(Y)
+
+    def _check_x(self, X: np.ndarray) -> None:
+        if X.ndim != 2 or X.shape[1] != len(self.names_in):
+            raise ValueError(f"X must be (n, {len(self.names_in)}) in the order {self.names_in}, got {X.shape}")
+
+    def _checked(self, X) -> np.ndarray:
+        if not hasattr(self, "n_train_"):
+            raise RuntimeError("surrogate is not fitted: call fit() or load() first")
+        X = np.asarray(X, dtype=float)
+        self._check_x(X)
+        return X
+
+    def fingerprint(self) -> str:
+        payload = {"in": self.names_in, "out": self.names_out, **self.cube.to_dict()}
+        return hashlib.sha256(json.dumps(payload).encode()).hexdigest()[:16]
+
+    def meta(self, extra: dict | None = None) -> dict:
+        import torch
+
+        return {
+            "format": FORMAT,
+            "settings": asdict(self.settings),
+            "names_in": self.names_in,
+            "names_out": self.names_out,
+            **self.cube.to_dict(),
+            "outputs": self.outputs.to_list(),
+            "n_train": self.n_train_,
+            "fingerprint": self.fingerprint(),
+            "torch": str(torch.__version__),
+            "numpy": np.__version__,
+            "python": platform.python_version(),
+            "train_info": getattr(self, "train_info_", []),
+            **(extra or {}),
+        }
+
+    @classmethod
+    def restored(cls, meta: dict, path: Path, names_in, lower, upper, log=None):
+        """An unfitted model of this kind from stored ``meta``, checked against the design space."""
+        if meta.get("format") != FORMAT:
+            raise ModelMismatchError(
+                f"{path}: stored in surrogate format {meta.get('format', 1)}, this version reads format {FORMAT}; "
+                "retrain it (crosswind train)"
+            )
+        want = UnitCube(lower, upper, log)
+        have = UnitCube(meta["lower"], meta["upper"], meta["log"])
+        if meta["names_in"] != list(names_in) or not have.same_as(want):
+            raise ModelMismatchError(
+                f"{path}: surrogate was trained for variables {meta['names_in']} with bounds "
+                f"{meta['lower']}..{meta['upper']} (log {meta['log']}), not for {list(names_in)} "
+                f"{want.lower.tolist()}..{want.upper.tolist()} (log {want.log.tolist()})"
+            )
+        obj = cls(Settings(**meta["settings"]), meta["names_in"], meta["names_out"], have.lower, have.upper, have.log)
+        obj.n_train_ = meta["n_train"]
+        obj.outputs = OutputChain.from_list(meta["outputs"])
+        obj.meta_ = meta
+        return obj
