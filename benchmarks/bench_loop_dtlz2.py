@@ -114,13 +114,13 @@ def run(
     out, met, c = {}, None, 0
     while True:
         model = create(s, space.names, [f"f{i}" for i in range(5)], prob.lower, prob.upper).fit(X, Y)
-        front = optimise_on(model, prob.lower, prob.upper, np.full(5, 3.0), ls, c, X_train=X, Y_train=Y)
+        front = optimise_on(model, prob.space, np.full(5, 3.0), ls, c, X_train=X, Y_train=Y)
         n = len(X)
         for mark in (300, budget):  # the front of the surrogate trained on the first `mark` evaluations
             if mark not in out and n >= mark:
                 Xp = front["X"]
                 if final_polish:
-                    problem = surrogate_problem(model, prob.lower, prob.upper, np.full(5, 3.0), ls)
+                    problem = surrogate_problem(model, prob.space, np.full(5, 3.0), ls)
                     Xp = polished(model, front, problem, X)["X"]
                 out[mark] = (
                     *indicators(prob(front["X"]), pf),
@@ -131,7 +131,7 @@ def run(
         if n >= budget:
             break
         if strategy == "optimistic":
-            front.update(optimistic_pool(model, prob.lower, prob.upper, np.full(5, 3.0), ls, c, X_train=X, Y_train=Y))
+            front.update(optimistic_pool(model, prob.space, np.full(5, 3.0), ls, c, X_train=X, Y_train=Y))
         idx = select(
             front["F"],
             min(k, budget - n),

@@ -42,7 +42,7 @@ def main() -> None:
     bare = run_nsga3(prob.problem, **kw)
     t_bare = time.perf_counter() - t0
     t0 = time.perf_counter()
-    sur = run_nsga3(SurrogateProblem(model.predict, prob.lower, prob.upper, n_obj=5), **kw)
+    sur = run_nsga3(SurrogateProblem(model.predict, prob.space, n_obj=5), **kw)
     t_sur = time.perf_counter() - t0
     print(f"NSGA-III {args.population} x {args.generations}, 210 reference directions, 9 variables, 5 objectives")
     print(f"bare pymoo on DTLZ2        : {t_bare:6.1f} s, front {len(bare['F'])}")

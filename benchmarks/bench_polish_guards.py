@@ -66,7 +66,7 @@ def store_loop(seed: int, ensemble: int, store: Path) -> None:
     c = 0
     while True:
         model = create(s, space.names, [f"f{i}" for i in range(5)], prob.lower, prob.upper).fit(X, Y)
-        front = optimise_on(model, prob.lower, prob.upper, LIMITS, ls, c, X_train=X, Y_train=Y)
+        front = optimise_on(model, prob.space, LIMITS, ls, c, X_train=X, Y_train=Y)
         if len(X) in MARKS:
             path = store / f"e{ensemble}_s{seed}_{len(X)}.pkl"
             path.write_bytes(pickle.dumps({"model": model, "front": front, "X": X, "Y": Y, "ls": ls}))
@@ -96,9 +96,8 @@ def rules(path: Path) -> dict[str, float]:
     igd = IGD(prob.pareto_front())
     b = pickle.loads(path.read_bytes())
     m, X0, F0 = b["model"], b["front"]["X"], b["front"]["F"]
-    lo, hi = prob.lower, prob.upper
-    problem = surrogate_problem(m, lo, hi, LIMITS, b["ls"], b["X"], b["Y"])
-    Xn = descend(m.predict, X0, F0, lo, hi)
+    problem = surrogate_problem(m, prob.space, LIMITS, b["ls"], b["X"], b["Y"])
+    Xn = descend(m.predict, X0, F0, prob.space)
     S0 = m.predict(X0)[1]
     Fn, Sn = m.predict(Xn)
     dominates = np.all(Fn <= F0, axis=1) & np.any(Fn < F0, axis=1) & problem.feasible(Xn)
@@ -110,12 +109,12 @@ def rules(path: Path) -> dict[str, float]:
         "no guard": dominates,
         "std": dominates & (rel(Sn, Fn) <= rel(S0, F0)),
         "ucb": dominates & np.all(Fn + Sn <= F0 + S0, axis=1),
-        "data": dominates & (nearest_distance(Xn, b["X"], lo, hi) <= nearest_distance(X0, b["X"], lo, hi)),
+        "data": dominates & (nearest_distance(Xn, b["X"], prob.space) <= nearest_distance(X0, b["X"], prob.space)),
     }
     out = {"unpolished": float(igd(prob(X0)))}
     for name, k in keep.items():
         out[name] = float(igd(prob(np.where(k[:, None], Xn, X0))))
-    Xc = polish_front(m.predict, X0, F0, lo, hi, feasible=problem.feasible, data=b["X"])[0]
+    Xc = polish_front(m.predict, X0, F0, prob.space, feasible=problem.feasible, data=b["X"])[0]
     out["data+cut"] = float(igd(prob(Xc)))
     return out
 

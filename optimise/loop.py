@@ -81,9 +81,9 @@ class Optimistic:
         return mean - self.beta * std, std
 
 
-def trust_radius(X: np.ndarray, lower: np.ndarray, upper: np.ndarray, factor: float) -> float:
-    """factor × the median nearest-neighbour distance of the designs X (n, d) in the unit cube."""
-    u = (np.asarray(X) - lower) / (upper - lower)
+def trust_radius(X: np.ndarray, space, factor: float) -> float:
+    """factor × the median nearest-neighbour distance of the designs X (n, d) in ``space``'s unit cube."""
+    u = space.to_unit(X)
     d = np.sqrt(((u[:, None, :] - u[None, :, :]) ** 2).sum(axis=2))
     np.fill_diagonal(d, np.inf)
     return float(factor * np.median(d.min(axis=1)))
@@ -91,8 +91,7 @@ def trust_radius(X: np.ndarray, lower: np.ndarray, upper: np.ndarray, factor: fl
 
 def optimise_on(
     model,
-    lower,
-    upper,
+    space,
     limits,
     s: LoopSettings,
     cycle: int,
@@ -100,7 +99,7 @@ def optimise_on(
     Y_train: np.ndarray | None = None,
 ) -> dict:
     """NSGA-III on the surrogate; front X, F (predicted), std where available."""
-    problem = surrogate_problem(model, lower, upper, limits, s, X_train, Y_train)
+    problem = surrogate_problem(model, space, limits, s, X_train, Y_train)
     front = run_nsga3(
         problem, population=s.population, generations=s.generations, partitions=s.partitions, seed=s.seed + 7919 * cycle
     )
@@ -111,18 +110,16 @@ def optimise_on(
     return front
 
 
-def surrogate_problem(model, lower, upper, limits, s: LoopSettings, X_train=None, Y_train=None) -> SurrogateProblem:
+def surrogate_problem(model, space, limits, s: LoopSettings, X_train=None, Y_train=None) -> SurrogateProblem:
     """The pymoo problem over ``model`` with the configured guards (limits, trust region, output floor)."""
     guards = {}
     if s.trust_radius_factor is not None and X_train is not None and len(X_train) > 1:
-        guards = {"trust_points": X_train, "trust_radius": trust_radius(X_train, lower, upper, s.trust_radius_factor)}
+        guards = {"trust_points": X_train, "trust_radius": trust_radius(X_train, space, s.trust_radius_factor)}
     if s.output_floor_margin is not None and Y_train is not None and len(Y_train) > 1:
         span = np.ptp(Y_train, axis=0)
         guards["output_floor"] = Y_train.min(axis=0) - s.output_floor_margin * span
         guards["output_scale"] = span
-    return SurrogateProblem(
-        model.predict, lower, upper, n_obj=len(limits), limits=limits if s.constraints else None, **guards
-    )
+    return SurrogateProblem(model.predict, space, n_obj=len(limits), limits=limits if s.constraints else None, **guards)
 
 
 def polished(model, front: dict, problem: SurrogateProblem, X_train: np.ndarray | None = None) -> dict:
@@ -131,18 +128,16 @@ def polished(model, front: dict, problem: SurrogateProblem, X_train: np.ndarray 
     if not len(front["X"]):
         return front
     X, F, n = polish_front(
-        model.predict, front["X"], front["F"], problem.xl, problem.xu, feasible=problem.feasible, data=X_train
+        model.predict, front["X"], front["F"], problem.space, feasible=problem.feasible, data=X_train
     )
     _, std = model.predict(X)
     return {**front, "X": X, "F": F, "std": std, "n_polished": n}
 
 
-def optimistic_pool(model, lower, upper, limits, s: LoopSettings, cycle: int, X_train=None, Y_train=None) -> dict:
+def optimistic_pool(model, space, limits, s: LoopSettings, cycle: int, X_train=None, Y_train=None) -> dict:
     """NSGA-III on mean − β·std: designs the surrogate is unsure of and might be better than its
     front (exploration where the data is thin). pool_X, pool_F (mean), pool_lcb."""
-    pool = optimise_on(
-        Optimistic(model, s.infill_beta), lower, upper, limits, s, cycle + POOL_CYCLE_OFFSET, X_train, Y_train
-    )
+    pool = optimise_on(Optimistic(model, s.infill_beta), space, limits, s, cycle + POOL_CYCLE_OFFSET, X_train, Y_train)
     mean = model.predict(pool["X"])[0] if len(pool["X"]) else pool["F"]
     return {"pool_X": pool["X"], "pool_F": mean, "pool_lcb": pool["F"]}
 
@@ -152,8 +147,7 @@ def run_loop(
     evaluator: Evaluator,
     recorder: Recorder,
     make_surrogate: Callable[[], object],
-    lower: np.ndarray,
-    upper: np.ndarray,
+    space,
     limits: np.ndarray,
     settings: LoopSettings,
     log: Callable[[str], None] = lambda m: None,
@@ -190,9 +184,9 @@ def run_loop(
         front = recorder.load_front(c)
         if front is None:
             log(f"cycle {c}: NSGA-III on the surrogate ({s.population} x {s.generations})")
-            front = optimise_on(model, lower, upper, limits, s, c, X_train=X, Y_train=Y)
+            front = optimise_on(model, space, limits, s, c, X_train=X, Y_train=Y)
             if s.infill_strategy == "optimistic":
-                front.update(optimistic_pool(model, lower, upper, limits, s, c, X_train=X, Y_train=Y))
+                front.update(optimistic_pool(model, space, limits, s, c, X_train=X, Y_train=Y))
             hv = hypervolume(front["F"], limits)
             recorder.save_cycle(
                 c, front_path=recorder.save_front(c, front), n_front=len(front["F"]), hypervolume=hv, stage="optimised"
@@ -247,12 +241,12 @@ def run_loop(
     return {"converged": converged, "final_cycle": final, "reason": reason}
 
 
-def decision_front(model, front: dict, lower, upper, limits, s: LoopSettings, X_train=None, Y_train=None) -> dict:
+def decision_front(model, front: dict, space, limits, s: LoopSettings, X_train=None, Y_train=None) -> dict:
     """The front the design is chosen from: the final cycle's, polished on its surrogate when
     ``s.polish == "final"`` (within the same guards as NSGA-III)."""
     if s.polish != "final":
         return front
-    return polished(model, front, surrogate_problem(model, lower, upper, limits, s, X_train, Y_train), X_train)
+    return polished(model, front, surrogate_problem(model, space, limits, s, X_train, Y_train), X_train)
 
 
 def decide(front: dict, limits: np.ndarray, s: LoopSettings, evaluate, data=None) -> dict:

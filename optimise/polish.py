@@ -28,8 +28,7 @@ def descend(
     predict,
     X: np.ndarray,
     F: np.ndarray,
-    lower: np.ndarray,
-    upper: np.ndarray,
+    space,
     *,
     tau: float = 0.02,
     rho: float = 1e-3,
@@ -41,11 +40,9 @@ def descend(
 
     ``predict(X) -> (mean, std)``; ``tau``: smoothing of the max (in ASF units, 1 = the
     point's own distance to z); ``rho``: augmentation weight; ``step``: finite-difference
-    step as a fraction of each variable's range.
+    step in ``space``'s unit cube (a fraction of each variable's range, of its log range if log-scaled).
     """
     n, d = X.shape
-    lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
-    span = hi - lo
     z = F.min(axis=0) - 0.05 * np.where(np.ptp(F, axis=0) > 0, np.ptp(F, axis=0), 1.0)
     w = F - z
 
@@ -53,26 +50,25 @@ def descend(
         u = v.reshape(n, d)  # unit-cube coordinates
         h = np.where(u + step <= 1.0, step, -step)  # forward difference, backward at the upper bound
         stack = np.vstack([u] + [u + h[:, j : j + 1] * np.eye(d)[j] for j in range(d)])
-        Fa = predict(lo + stack * span)[0].reshape(d + 1, n, -1)
+        Fa = predict(space.from_unit(stack))[0].reshape(d + 1, n, -1)
         R = (Fa - z) / w
         top = R.max(axis=2, keepdims=True)
         a = top[..., 0] + tau * np.log(np.exp((R - top) / tau).sum(axis=2)) + rho * R.sum(axis=2)
         grad = (a[1:] - a[0]).T / h
         return float(a[0].sum()), grad.ravel()
 
-    u0 = (X - lo) / span
+    u0 = space.to_unit(X)
     res = minimize(
         fun, u0.ravel(), jac=True, method="L-BFGS-B", bounds=[(0.0, 1.0)] * (n * d), options={"maxiter": max_iter}
     )
-    return lo + res.x.reshape(n, d) * span
+    return space.from_unit(res.x.reshape(n, d))
 
 
 def polish_front(
     predict,
     X: np.ndarray,
     F: np.ndarray,
-    lower: np.ndarray,
-    upper: np.ndarray,
+    space,
     *,
     feasible=None,
     data: np.ndarray | None = None,
@@ -91,9 +87,9 @@ def polish_front(
     n = len(X)
     if n == 0:
         return X, F, 0
-    Xn = descend(predict, X, F, lower, upper, **descent)
+    Xn = descend(predict, X, F, space, **descent)
     guard = data is not None and len(data) > 0
-    d0 = nearest_distance(X, data, lower, upper) if guard else None
+    d0 = nearest_distance(X, data, space) if guard else None
     X_out, F_out = X.copy(), F.copy()
     done = np.zeros(n, dtype=bool)
     for t in sorted(cuts, reverse=True):
@@ -103,7 +99,7 @@ def polish_front(
         if feasible is not None:
             ok &= feasible(Xt)
         if guard:
-            ok &= nearest_distance(Xt, data, lower, upper) <= d0 + 1e-12
+            ok &= nearest_distance(Xt, data, space) <= d0 + 1e-12
         X_out[ok], F_out[ok] = Xt[ok], Ft[ok]
         done |= ok
     return X_out, F_out, int(done.sum())

@@ -6,16 +6,15 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 
-def nearest_distance(Z: np.ndarray, data: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """Distance (unit cube of ``lower``..``upper``) from each row of Z to its nearest row of ``data``."""
-    lo = np.asarray(lower, dtype=float)
-    span = np.asarray(upper, dtype=float) - lo
-    u, U = (np.asarray(Z, dtype=float) - lo) / span, (np.asarray(data, dtype=float) - lo) / span
+def nearest_distance(Z: np.ndarray, data: np.ndarray, space) -> np.ndarray:
+    """Distance in ``space``'s unit cube (sampling.designspace.DesignSpace.to_unit: log-scaled variables
+    in log space) from each row of Z to its nearest row of ``data``."""
+    u, U = space.to_unit(Z), space.to_unit(data)
     return np.sqrt(((u[:, None, :] - U[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
 
 
 class SurrogateProblem(Problem):
-    """Minimise the surrogate's predicted metrics over the box ``lower``..``upper`` (d,).
+    """Minimise the surrogate's predicted metrics over the design space's box ``space.lower``..``space.upper``.
 
     ``predict(X (n, d)) -> (mean (n, m), std)``; with ``limits`` (m,) given, the limits
     become constraints g = o/limit − 1 ≤ 0. With ``trust_points`` (k, d) and ``trust_radius``
@@ -29,8 +28,7 @@ class SurrogateProblem(Problem):
     def __init__(
         self,
         predict,
-        lower: np.ndarray,
-        upper: np.ndarray,
+        space,
         n_obj: int,
         limits: np.ndarray | None = None,
         trust_points: np.ndarray | None = None,
@@ -40,7 +38,8 @@ class SurrogateProblem(Problem):
     ):
         self._predict = predict
         self._limits = None if limits is None else np.asarray(limits, dtype=float)
-        self._lo, self._hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+        self.space = space
+        self._lo, self._hi = np.asarray(space.lower, dtype=float), np.asarray(space.upper, dtype=float)
         self._trust = None
         if trust_points is not None and trust_radius is not None:
             self._trust = (np.asarray(trust_points, dtype=float), float(trust_radius))
@@ -50,7 +49,7 @@ class SurrogateProblem(Problem):
             self._floor = (np.asarray(output_floor, dtype=float), np.where(scale > 0, scale, 1.0))
         n_con = (0 if limits is None else n_obj) + (0 if self._trust is None else 1)
         n_con += 0 if self._floor is None else n_obj
-        super().__init__(n_var=len(lower), n_obj=n_obj, n_ieq_constr=n_con, xl=self._lo, xu=self._hi)
+        super().__init__(n_var=len(self._lo), n_obj=n_obj, n_ieq_constr=n_con, xl=self._lo, xu=self._hi)
 
     def _evaluate(self, x, out, *args, **kwargs):
         mean, _ = self._predict(x)
@@ -60,7 +59,7 @@ class SurrogateProblem(Problem):
             g.append(mean / self._limits - 1.0)
         if self._trust is not None:
             pts, r = self._trust
-            g.append((nearest_distance(x, pts, self._lo, self._hi) - r)[:, None])
+            g.append((nearest_distance(x, pts, self.space) - r)[:, None])
         if self._floor is not None:
             floor, scale = self._floor
             g.append((floor - mean) / scale)

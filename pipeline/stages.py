@@ -337,8 +337,7 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
         evaluator=evaluator,
         recorder=rec,
         make_surrogate=lambda: make_surrogate(study),
-        lower=study.space.lower,
-        upper=study.space.upper,
+        space=study.space,
         limits=study.limits,
         settings=s,
         log=log,
@@ -358,7 +357,7 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
             n_train = final_rec.get("n_train") or len(X)
             X, Y = X[:n_train], Y[:n_train]
             model = rec.load_surrogate(final)
-            front = decision_front(model, front, study.space.lower, study.space.upper, study.limits, s, X, Y)
+            front = decision_front(model, front, study.space, study.limits, s, X, Y)
             log(f"polished the final front: {front['n_polished']} of {len(front['F'])} points moved")
             front_path = save_front_file(
                 study.store.subdir("fronts") / f"front_cycle{final:03d}_polished.npz", front, study

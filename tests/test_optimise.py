@@ -174,8 +174,7 @@ def _loop(prob, rec, evaluator, s, make, limit=3.0, **kw):
         evaluator=evaluator,
         recorder=rec,
         make_surrogate=make,
-        lower=prob.lower,
-        upper=prob.upper,
+        space=prob.space,
         limits=np.full(5, limit),
         settings=s,
         **kw,
@@ -201,8 +200,7 @@ def test_failed_resimulations_are_excluded_not_fatal():
         evaluator=evaluator,
         recorder=rec,
         make_surrogate=make,
-        lower=prob.lower,
-        upper=prob.upper,
+        space=prob.space,
         limits=np.full(5, 3.0),
         settings=s,
     )
@@ -212,7 +210,7 @@ def test_failed_resimulations_are_excluded_not_fatal():
 
 def test_resume_mid_loop_gives_the_same_result():
     prob, rec, evaluator, s, make = _setup(max_cycles=2)
-    kw = dict(make_surrogate=make, lower=prob.lower, upper=prob.upper, limits=np.full(5, 1.2))
+    kw = dict(make_surrogate=make, space=prob.space, limits=np.full(5, 1.2))
     run_loop(evaluator=evaluator, recorder=rec, settings=s, **kw)  # uninterrupted, 2 cycles
     full = {c: dict(v) for c, v in rec.cycles.items()}
     prob2, rec2, evaluator2, s2, _ = _setup(max_cycles=2)
@@ -255,11 +253,11 @@ def test_trust_region_keeps_the_front_near_the_simulated_designs():
     from dataclasses import replace
 
     s = replace(s, trust_radius_factor=1.0, population=40, generations=30)
-    front = optimise_on(model, prob.lower, prob.upper, np.full(5, 3.0), s, 0, X_train=X)
-    r = trust_radius(X, prob.lower, prob.upper, 1.0)
+    front = optimise_on(model, prob.space, np.full(5, 3.0), s, 0, X_train=X)
+    r = trust_radius(X, prob.space, 1.0)
     d = np.sqrt(((front["X"][:, None, :] - X[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
     assert len(front["X"]) > 0 and np.all(d <= r + 1e-9)
-    free = optimise_on(model, prob.lower, prob.upper, np.full(5, 3.0), replace(s, trust_radius_factor=None), 0)
+    free = optimise_on(model, prob.space, np.full(5, 3.0), replace(s, trust_radius_factor=None), 0)
     assert np.sqrt(((free["X"][:, None, :] - X[None, :, :]) ** 2).sum(axis=2)).min(axis=1).max() > r
 
 
@@ -273,11 +271,11 @@ def test_output_floor_keeps_predictions_within_reach_of_the_simulations():
     Y = prob(X)
     model = make().fit(X, Y)
     s = replace(s, population=40, generations=30)
-    free = optimise_on(model, prob.lower, prob.upper, np.full(5, 3.0), s, 0)
+    free = optimise_on(model, prob.space, np.full(5, 3.0), s, 0)
     floor = Y.min(axis=0) - 0.05 * np.ptp(Y, axis=0)
     assert (free["F"] < floor - 1e-9).any()  # unguarded, NSGA-III finds predictions beyond any data
     guarded = optimise_on(
-        model, prob.lower, prob.upper, np.full(5, 3.0), replace(s, output_floor_margin=0.05), 0, X_train=X, Y_train=Y
+        model, prob.space, np.full(5, 3.0), replace(s, output_floor_margin=0.05), 0, X_train=X, Y_train=Y
     )
     assert len(guarded["F"]) > 0 and np.all(guarded["F"] >= floor - 1e-9)
 
@@ -298,14 +296,14 @@ def test_polish_moves_front_points_onto_the_true_front_of_an_exact_model():
         return prob(Z), None
 
     g0 = ((X[:, 4:] - 0.5) ** 2).sum(axis=1)
-    Xp, Fp, moved = polish_front(exact, X, F, prob.lower, prob.upper)
+    Xp, Fp, moved = polish_front(exact, X, F, prob.space)
     g1 = ((Xp[:, 4:] - 0.5) ** 2).sum(axis=1)
     assert moved >= 25
     assert np.median(g1) < 0.1 * np.median(g0)
     assert np.all(Fp <= F + 1e-12)
     np.testing.assert_allclose(Fp, prob(Xp))
     # a constraint that refuses every new point leaves the front as it was
-    Xr, Fr, moved_r = polish_front(exact, X, F, prob.lower, prob.upper, feasible=lambda Z: np.zeros(len(Z), bool))
+    Xr, Fr, moved_r = polish_front(exact, X, F, prob.space, feasible=lambda Z: np.zeros(len(Z), bool))
     assert moved_r == 0 and np.array_equal(Xr, X) and np.array_equal(Fr, F)
     # with simulated designs, no point ends farther from its nearest one than it started;
     # a front made of simulated designs stays where it is
@@ -314,13 +312,13 @@ def test_polish_moves_front_points_onto_the_true_front_of_an_exact_model():
     def nearest(Z):
         return np.sqrt(((Z[:, None, :] - data[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
 
-    Xd, Fd, moved_d = polish_front(exact, X, F, prob.lower, prob.upper, data=data)
+    Xd, Fd, moved_d = polish_front(exact, X, F, prob.space, data=data)
     assert 0 < moved_d < moved
     assert np.all(nearest(Xd) <= nearest(X) + 1e-12)
     assert np.all(Fd <= F + 1e-12)
     cut = ~np.all(np.isclose(Xd, X), axis=1) & ~np.all(np.isclose(Xd, Xp), axis=1)
     assert cut.any()  # some moves were cut back part of the way rather than dropped
-    Xs, _, moved_s = polish_front(exact, X, F, prob.lower, prob.upper, data=X)
+    Xs, _, moved_s = polish_front(exact, X, F, prob.space, data=X)
     assert moved_s == 0 and np.array_equal(Xs, X)
 
 
@@ -378,15 +376,15 @@ def test_final_polish_improves_predictions_within_the_trust_region():
     model = make().fit(X, Y)
     s = replace(s, population=40, generations=20, trust_radius_factor=1.0, polish="final")
     limits = np.full(5, 3.0)
-    front = optimise_on(model, prob.lower, prob.upper, limits, s, 0, X_train=X, Y_train=Y)
-    out = decision_front(model, front, prob.lower, prob.upper, limits, s, X, Y)
+    front = optimise_on(model, prob.space, limits, s, 0, X_train=X, Y_train=Y)
+    out = decision_front(model, front, prob.space, limits, s, X, Y)
     assert out["n_polished"] > 0
     assert np.all(out["F"] <= front["F"] + 1e-12)  # no predicted metric got worse
     np.testing.assert_allclose(out["F"], model.predict(out["X"])[0])
-    r = trust_radius(X, prob.lower, prob.upper, 1.0)
+    r = trust_radius(X, prob.space, 1.0)
     d = np.sqrt(((out["X"][:, None, :] - X[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
     assert np.all(d <= r + 1e-9)
-    assert decision_front(model, front, prob.lower, prob.upper, limits, replace(s, polish="off"), X, Y) is front
+    assert decision_front(model, front, prob.space, limits, replace(s, polish="off"), X, Y) is front
 
 
 def test_a_surrogate_that_cannot_be_fitted_stops_the_loop_with_the_reason():

@@ -197,14 +197,13 @@ def test_final_polish_is_guarded_by_the_final_surrogates_training_data(report):
         polished = load_front_file(study.store.root / json.loads(study.store.get_meta("chosen"))["front_path"])
         X, Y = training_data(study, successful_rows(study))
         X, Y = X[: c["n_train"]], Y[: c["n_train"]]
-        lo, hi = study.space.lower, study.space.upper
-        again = decision_front(rec.load_surrogate(0), raw, lo, hi, study.limits, loop_settings(study), X, Y)
+        again = decision_front(rec.load_surrogate(0), raw, study.space, study.limits, loop_settings(study), X, Y)
     finally:
         study.store.close()
     assert np.array_equal(again["X"], polished["X"]) and np.array_equal(again["F"], polished["F"])
     moved = ~np.all(np.isclose(polished["X"], raw["X"]), axis=1)
-    d0 = nearest_distance(raw["X"], X, lo, hi)
-    d1 = nearest_distance(polished["X"], X, lo, hi)
+    d0 = nearest_distance(raw["X"], X, study.space)
+    d1 = nearest_distance(polished["X"], X, study.space)
     assert np.all(d1[moved] <= d0[moved] + 1e-12)
 
 

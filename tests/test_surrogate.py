@@ -99,6 +99,17 @@ def test_a_log_scaled_input_is_modelled_in_log_space():
     np.testing.assert_allclose(cube.from_unit(u), [[10.0, 0.25]])
     with pytest.raises(ValueError, match="positive lower bound"):
         UnitCube(np.array([0.0]), np.array([1.0]), np.array([True]))
+    # the sampler's mapping and the surrogate's are the same map (they live in packages that may not share code)
+    from optimise.problem import nearest_distance
+    from sampling.designspace import DesignSpace, Variable
+
+    space = DesignSpace((Variable("k", "N/m", 1e5, 1e7, 1e6, log=True), Variable("c", "N*s/m", 1e3, 5e3, 2e3)))
+    x = space.from_unit(np.random.default_rng(1).uniform(0, 1, (50, 2)))
+    mine = UnitCube(space.lower, space.upper, space.log)
+    np.testing.assert_allclose(mine.to_unit(x), space.to_unit(x), rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(mine.from_unit(space.to_unit(x)), x, rtol=1e-13)
+    # the optimiser's distances are the same unit cube's: one decade of k is half the cube's side
+    assert nearest_distance(np.array([[1e5, 1e3]]), np.array([[1e6, 1e3]]), space)[0] == pytest.approx(0.5)
     # y = log10(x): linear in the network's input when x is log-scaled, so a small linear-ish fit suffices
     rng = np.random.default_rng(0)
     x = np.exp(rng.uniform(0, np.log(100.0), (60, 1)))
