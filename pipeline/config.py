@@ -303,7 +303,20 @@ class Loaded(BaseModel):
 
     @property
     def config_hash(self) -> str:
-        return hashlib.sha256(json.dumps(self.resolved, sort_keys=True, default=str).encode()).hexdigest()[:16]
+        """The study's identity: its resolved config without where the files lie (``base_dir``), so a
+        checkout moved or cloned elsewhere resumes its run directories; the data files those paths
+        point to enter each simulation's model hash by their digest."""
+        text = json.dumps(_placeless(self.resolved), sort_keys=True, default=str)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _placeless(node):
+    """``node`` without any ``base_dir`` key, at every depth."""
+    if isinstance(node, dict):
+        return {k: _placeless(v) for k, v in node.items() if k != "base_dir"}
+    if isinstance(node, list):
+        return [_placeless(v) for v in node]
+    return node
 
 
 def _read_yaml(path: Path) -> dict:

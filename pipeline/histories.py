@@ -39,13 +39,13 @@ def load_history(root: Path, name: str, design: np.ndarray | None = None) -> dic
     return h
 
 
-def simulate_histories(study, chosen: dict | None, log=print) -> list[str]:
-    """Simulate and store the benchmark's and the chosen design's histories that are not stored
-    yet for these designs; returns the names simulated."""
+def simulate_histories(study, chosen_design: dict[str, float] | None, log=print) -> list[str]:
+    """Simulate and store the benchmark's and the chosen design's ({name: value}, design units)
+    histories that are not stored yet for these designs; returns the names simulated."""
     sp = study.space
     designs = {"benchmark": sp.benchmark()}
-    if chosen:
-        designs["chosen"] = sp.vector(chosen["design"], check_bounds=False)
+    if chosen_design:
+        designs["chosen"] = sp.vector(chosen_design, check_bounds=False)
     sc = study.cases[0][1]
     if study.robust is not None:  # the first training realisation
         sc = with_track_seed(sc, study.robust.track_seeds[0])

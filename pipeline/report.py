@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from optimise.choice import Decision
 from optimise.infill import candidates
 from sim.metrics import METRIC_KEYS
 from sim.track import describe as describe_track
@@ -110,14 +111,15 @@ SCORE_NAMES = {
 }
 
 
-def _shortlist(doc, chosen: dict, short: list[dict], by_id: dict) -> None:
+def _shortlist(doc, chosen: Decision, by_id: dict) -> None:
     """The designs simulated before the decision (optimiser.decision.confirm), best predicted first."""
-    name = SCORE_NAMES.get(chosen["method"], "score")
-    sim_scores = [e["score_simulated"] for e in short]
+    short = chosen.shortlist
+    name = SCORE_NAMES.get(chosen.method, "score")
+    sim_scores = [e.score_simulated for e in short]
     ok = [j for j, v in enumerate(sim_scores) if v is not None]
     rank_sim = {j: r + 1 for r, j in enumerate(sorted(ok, key=lambda j: sim_scores[j]))}
-    reused = sum(1 for e in short if by_id.get(e["simulation_id"], {}).get("origin") != "candidate")
-    pick = next((j for j, e in enumerate(short) if e["simulation_id"] == chosen["simulation_id"]), None)
+    reused = sum(1 for e in short if by_id.get(e.simulation_id, {}).get("origin") != "candidate")
+    pick = next((j for j, e in enumerate(short) if e.simulation_id == chosen.simulation_id), None)
     doc.para(
         f"Chosen on simulations (optimiser.decision.confirm: {len(short)}): the {len(short)} front designs with "
         f"the best predicted {name} were simulated ({reused} of them already by the loop, at no cost) and the one "
@@ -133,25 +135,25 @@ def _shortlist(doc, chosen: dict, short: list[dict], by_id: dict) -> None:
         [
             [
                 str(j + 1),
-                f"{e['score_predicted']:.4g}",
-                "–" if e["score_simulated"] is None else f"{e['score_simulated']:.4g}",
+                f"{e.score_predicted:.4g}",
+                "–" if e.score_simulated is None else f"{e.score_simulated:.4g}",
                 str(rank_sim.get(j, "–")),
-                e["status"],
+                e.status,
                 "chosen" if j == pick else "",
             ]
             for j, e in enumerate(short)
         ]
         + (
-            [["simulated before", "–", f"{chosen['score_simulated']:.4g}", "best", chosen["status"], "chosen"]]
-            if pick is None and chosen.get("score_simulated") is not None
+            [["simulated before", "–", f"{chosen.score_simulated:.4g}", "best", chosen.status, "chosen"]]
+            if pick is None and chosen.score_simulated is not None
             else []
         ),
         name="decision_shortlist",
     )
     gaps = [
-        (e["score_simulated"] - e["score_predicted"]) / abs(e["score_predicted"])
+        (e.score_simulated - e.score_predicted) / abs(e.score_predicted)
         for e in short
-        if e["score_simulated"] is not None and e["score_predicted"]
+        if e.score_simulated is not None and e.score_predicted
     ]
     if gaps and float(np.median(gaps)) > OPTIMISTIC_FRONT:
         doc.warning(
@@ -174,10 +176,10 @@ def _limits_text(exp, study, vehicle) -> str:
             f"ΔP/P̄ ≤ {lim['wheel_load_reduction']:g}, {h}, D ≤ {lim['overturning_coefficient']:g}")  # fmt: skip
 
 
-def _verification(doc, chosen: dict | None, rob) -> None:
+def _verification(doc, chosen: Decision | None, rob) -> None:
     """The headline: the chosen design against the benchmark on track seeds never used to train or choose."""
     doc.heading("Verdict on unseen track")
-    ver = (chosen or {}).get("verification")
+    ver = chosen.verification if chosen else None
     if ver is None:
         doc.para(
             "Not verified yet: the chosen design and the benchmark are simulated on the verification seeds "
@@ -233,7 +235,8 @@ def build_report(study) -> Path:
     limits = study.limits
     sims = store.simulations()
     bench = next((r for r in sims if r["origin"] == "benchmark" and r["status"] == "ok"), None)
-    chosen = json.loads(store.get_meta("chosen") or "null")
+    stored = json.loads(store.get_meta("chosen") or "null")
+    chosen = Decision.from_dict(stored) if stored else None
     cycles = [c for c in store.cycles() if c["stage"] == "evaluated"]
     sc = exp.scenario
     scen = study.scenario
@@ -285,7 +288,7 @@ def build_report(study) -> Path:
         )
 
     bvec = _vec(bench["metrics"]) if bench else None
-    cvec = _vec(chosen.get("simulated")) if chosen else None
+    cvec = _vec(chosen.simulated) if chosen else None
     rob = study.robust
     if rob is not None:
         _verification(doc, chosen, rob)
@@ -315,18 +318,17 @@ def build_report(study) -> Path:
                 "scenario may be beyond what this vehicle survives."
             )
     if chosen:
-        if chosen.get("source", "front") == "front":
-            where = f"from the front of cycle {chosen['cycle']} and re-simulated"
+        if chosen.from_front:
+            where = f"from the front of cycle {chosen.cycle} and re-simulated"
         else:
-            origin = next((r["origin"] for r in sims if r["id"] == chosen["simulation_id"]), "?")
             where = (
                 f"among the designs this run had already simulated (optimiser.decision.include_simulated; "
-                f"this one: {origin}, simulation {chosen['simulation_id']}), "
+                f"this one: {chosen.origin}, simulation {chosen.simulation_id}), "
                 f"where it scored better on simulation than every shortlisted design of the front of cycle "
-                f"{chosen['cycle']}"
+                f"{chosen.cycle}"
             )
         doc.para(
-            f"Chosen by '{chosen['method']}' {where} (status {chosen['status']}). "
+            f"Chosen by '{chosen.method}' {where} (status {chosen.status}). "
             "Improvement = (benchmark − chosen)/benchmark; negative means worse."
         )
         if bvec is not None and cvec is not None:
@@ -351,18 +353,16 @@ def build_report(study) -> Path:
     if cycles:
         last = cycles[-1]
         # the front the design was chosen from (the polished one with optimiser.polish: final)
-        front = load_front_file(store.root / ((chosen or {}).get("front_path") or last["front_path"]))
+        front = load_front_file(store.root / ((chosen.front_path if chosen else None) or last["front_path"]))
         try:
             model = load_surrogate(study, store.root / last["surrogate_path"])
         except ModelMismatchError as exc:
             doc.para(f"The sensitivity figure is left out: {exc}.")
         doc.heading("Pareto front")
-        if "_polished" in str((chosen or {}).get("front_path")):
-            raw = load_front_file(store.root / last["front_path"])["X"]  # the polish keeps each point's row
-            moved = int((~np.all(np.isclose(front["X"], raw), axis=1)).sum())
+        if chosen and chosen.n_polished is not None:
             doc.para(
                 f"The final front was polished on the surrogate (optimiser.polish: final): "
-                f"{moved} of {len(raw)} NSGA-III points moved along their own "
+                f"{chosen.n_polished} of {len(front['X'])} NSGA-III points moved along their own "
                 "directions, each only where every predicted metric improved and no farther from the simulated "
                 "designs than it started; the design was chosen from it."
             )
@@ -372,7 +372,7 @@ def build_report(study) -> Path:
             "Pareto front in parallel coordinates, each metric divided by its limit",
         )
         xb = sp.benchmark()
-        xc = sp.vector(chosen["design"], check_bounds=False) if chosen else None
+        xc = sp.vector(chosen.design, check_bounds=False) if chosen else None
         doc.figure(
             figures.pareto_variables(front["X"], sp.names, [v.unit for v in sp.variables], sp.lower, sp.upper, xb, xc),
             "pareto_variables",
@@ -391,34 +391,33 @@ def build_report(study) -> Path:
         doc.table(
             ["variable", "unit", "benchmark", "chosen", "bounds"],
             [
-                [v.name, v.unit, f"{v.benchmark:.4g}", f"{chosen['design'][v.name]:.4g}", f"{v.lower:g} … {v.upper:g}"]
+                [v.name, v.unit, f"{v.benchmark:.4g}", f"{chosen.design[v.name]:.4g}", f"{v.lower:g} … {v.upper:g}"]
                 for v in sp.variables
             ],
             name="chosen_design",
         )
-        si = chosen.get("simulated") or {}
+        si = chosen.simulated or {}
         doc.table(
             ["metric", "predicted", "simulated", "error"],
             [
                 [
                     figures.UNITS[k],
-                    f"{chosen['predicted'][k]:.4g}",
+                    f"{chosen.predicted[k]:.4g}",
                     f"{si.get(k, float('nan')):.4g}",
-                    f"{100 * abs(chosen['predicted'][k] - si[k]) / abs(si[k]):.1f} %" if si.get(k) else "–",
+                    f"{100 * abs(chosen.predicted[k] - si[k]) / abs(si[k]):.1f} %" if si.get(k) else "–",
                 ]
                 for k in METRIC_KEYS
             ],
             name="chosen_predicted_vs_simulated",
         )
-        if chosen.get("source", "front") != "front":
+        if not chosen.from_front:
             doc.para(
                 "The chosen design was simulated before the final surrogate was trained and is one of its "
                 "training samples: the small prediction error above says nothing about the surrogate's accuracy "
                 "(see Surrogate quality)."
             )
-        short = chosen.get("shortlist") or []
-        if len(short) > 1:
-            _shortlist(doc, chosen, short, {r["id"]: r for r in sims})
+        if len(chosen.shortlist) > 1:
+            _shortlist(doc, chosen, {r["id"]: r for r in sims})
 
     if cycles:
         doc.heading("Convergence")
@@ -453,13 +452,12 @@ def build_report(study) -> Path:
 
         doc.heading("Surrogate quality")
         pred, simv = [], []
+        by_id = {r["id"]: r for r in sims}
         for c in cycles:
-            Xc, Fc = candidates(load_front_file(store.root / c["front_path"]))
-            idx = c.get("infill_ids") or []
-            rows_c = [r for r in sims if r["origin"] == "infill" and r["cycle"] == c["cycle"]]
-            by_design = {json.dumps(r["design"], sort_keys=True): r for r in rows_c}
-            for i in idx:
-                r = by_design.get(json.dumps(sp.as_dict(Xc[i]), sort_keys=True))
+            _, Fc = candidates(load_front_file(store.root / c["front_path"]))
+            sim_ids = c.get("infill_sim_ids") or []  # none in a store written before 2026-12-17
+            for i, sid in zip(c.get("infill_ids") or [], sim_ids, strict=bool(sim_ids)):
+                r = by_id.get(sid)
                 if r and r["status"] == "ok":
                     pred.append(Fc[i])
                     simv.append(_vec(r["metrics"]))
@@ -489,7 +487,7 @@ def build_report(study) -> Path:
         doc.heading("Time histories, wheelset 2")
         root = study.store.root
         hb = load_history(root, "benchmark", sp.benchmark())
-        hc = load_history(root, "chosen", sp.vector(chosen["design"], check_bounds=False)) if chosen else None
+        hc = load_history(root, "chosen", sp.vector(chosen.design, check_bounds=False)) if chosen else None
         if hb is None:
             doc.para(
                 "No time histories stored for these designs: `crosswind optimise` simulates them after the decision."
@@ -523,7 +521,7 @@ def build_report(study) -> Path:
         locs = []
         for name, row in (
             ("benchmark", bench),
-            ("chosen", next((r for r in sims if chosen and r["id"] == chosen.get("simulation_id")), None)),
+            ("chosen", next((r for r in sims if chosen and r["id"] == chosen.simulation_id), None)),
         ):
             if row and row["max_location"]:
                 for k in METRIC_KEYS:

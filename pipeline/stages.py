@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from optimise.choice import Decision
 from optimise.loop import LoopSettings, decide, decision_front, run_loop
 from sampling.cases import cases_hash, simulate_worst_case
 from sampling.designspace import DesignSpace
@@ -214,7 +215,7 @@ def stage_train(study: Study, cycle: int | None = None) -> dict:
     cycle = cycle if cycle is not None else len(study.store.cycles())
     model = make_surrogate(study).fit(X, Y)
     path = study.store.subdir("models") / f"surrogate_cycle{cycle:03d}.pt"
-    path = model.save(path, extra={"config_hash": study.loaded.config_hash})
+    path = model.save(path, extra={"config_hash": study.loaded.config_hash, "trained_by": "train"})
     q = cross_validate(
         lambda: make_surrogate(study), X, Y, folds=study.exp.surrogate.cv_folds, seed=study.exp.surrogate.seed
     )
@@ -257,16 +258,19 @@ class StoreRecorder:
         if not rec or not rec.get("surrogate_path"):
             return None
         path = self.study.store.root / rec["surrogate_path"]
-        if not path.exists() or "loop_cycle" not in path.name:
+        if not path.exists():
             return None
         try:
-            return load_surrogate(self.study, path)
+            model = load_surrogate(self.study, path)
         except ModelMismatchError as exc:  # stored by an older version: the cycle retrains it (seeded, the same data)
             self.log(f"cycle {cycle}: {exc}")
             return None
+        return model if model.meta_.get("trained_by") == "loop" else None  # not one `crosswind train` stored
 
     def save_surrogate(self, cycle, model) -> str:
-        path = model.save(self._model_path(cycle), extra={"config_hash": self.study.loaded.config_hash})
+        path = model.save(
+            self._model_path(cycle), extra={"config_hash": self.study.loaded.config_hash, "trained_by": "loop"}
+        )
         return str(path.relative_to(self.study.store.root))
 
     def load_front(self, cycle):
@@ -321,7 +325,10 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
         raise StageError(f"only {len(X)} successful simulations in the store; run 'crosswind sample' first")
 
     def evaluator(Xk, *, origin, cycle):
-        return metric_array(study.store.by_ids(simulate_designs(study, Xk, origin, cycle, executor)))
+        ids = simulate_designs(study, Xk, origin, cycle, executor)
+        if origin == "infill":  # which simulation answers which front row: the report's parity plot
+            study.store.upsert_cycle(cycle, infill_sim_ids=ids)
+        return metric_array(study.store.by_ids(ids))
 
     s = loop_settings(study)
     rec = StoreRecorder(study, log)
@@ -370,47 +377,34 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
                 rows.extend(study.store.by_ids(simulate_designs(study, Xc, origin, final, executor)))
                 return metric_array(rows)
 
-            d = decide(front, study.limits, s, simulate_shortlist, training_data(study, done))
-            if d["data_index"] is None:
-                row, predicted = rows[d["pick"]], front["F"][d["index"]]
-            else:  # a design simulated before scored better than every shortlisted one
-                row, predicted = done[d["data_index"]], rec.load_surrogate(final).predict(d["x"][None, :])[0][0]
-            chosen = {
-                "cycle": final,
-                "design": study.space.as_dict(d["x"]),
-                "predicted": dict(zip(METRIC_KEYS, np.asarray(predicted).tolist(), strict=True)),
-                "source": "front" if d["data_index"] is None else f"simulated ({row['origin']})",
-                "score_simulated": d["score"] if np.isfinite(d["score"]) else None,
-                "simulated": row["metrics"],
-                "status": row["status"],
-                "simulation_id": row["id"],
-                "method": s.decision_method,
-                "front_path": front_path,
-                "confirm": s.decision_confirm,
-                "shortlist": [
-                    {
-                        "front_index": int(j),
-                        "simulation_id": r["id"],
-                        "status": r["status"],
-                        "score_predicted": float(sp_),
-                        "score_simulated": float(ss_) if np.isfinite(ss_) else None,
-                    }
-                    for j, r, sp_, ss_ in zip(
-                        d["shortlist"], rows, d["score_predicted"], d["score_simulated"], strict=True
-                    )
-                ],
-            }
-            study.store.set_meta("chosen", chosen)
+            choice = decide(front, study.limits, s, simulate_shortlist, training_data(study, done))
+            chosen = Decision.assemble(
+                choice,
+                front,
+                rows,
+                done,
+                metric_names=list(METRIC_KEYS),
+                as_design=study.space.as_dict,
+                predict=lambda X: rec.load_surrogate(final).predict(X),
+                cycle=final,
+                method=s.decision_method,
+                confirm=s.decision_confirm,
+                front_path=front_path,
+                raw_front_path=final_rec.get("front_path"),
+            )
+            study.store.set_meta("chosen", chosen.to_dict())
             if study.robust is not None and study.robust.verify_seeds:
                 n_ver = len(study.robust.verify_seeds)
                 log(f"verifying the chosen design against the benchmark on {n_ver} unseen track seeds")
                 bench = study.space.as_dict(study.space.benchmark())
-                chosen["verification"] = verify(study, {"chosen": chosen["design"], "benchmark": bench}, executor)
-                log(f"verification: {chosen['verification']['verdict']}")
-                study.store.set_meta("chosen", chosen)
+                chosen = chosen.with_verification(
+                    verify(study, {"chosen": chosen.design, "benchmark": bench}, executor)
+                )
+                log(f"verification: {chosen.verification['verdict']}")
+                study.store.set_meta("chosen", chosen.to_dict())
     study.store.set_meta("loop", {**out, "wall_time_s": time.perf_counter() - t0})
-    simulate_histories(study, chosen, log=log)
-    return {**out, "chosen": chosen}
+    simulate_histories(study, chosen.design if chosen else None, log=log)
+    return {**out, "chosen": chosen.to_dict() if chosen else None}
 
 
 def status(run_dir: str | Path) -> dict:
@@ -436,15 +430,15 @@ def status(run_dir: str | Path) -> dict:
             "by_status": store.counts(),
             "cycles": cycles,
             "converged": bool(json.loads(loop)["converged"]) if loop else False,
-            "chosen": _status_chosen(json.loads(chosen)) if chosen else None,
+            "chosen": _status_chosen(Decision.from_dict(json.loads(chosen))) if chosen else None,
         }
     finally:
         store.close()
 
 
-def _status_chosen(chosen: dict) -> dict:
-    out = {k: v for k, v in chosen.items() if k in ("design", "predicted", "simulated")}
-    ver = chosen.get("verification")
+def _status_chosen(chosen: Decision) -> dict:
+    out = {"design": chosen.design, "predicted": chosen.predicted, "simulated": chosen.simulated}
+    ver = chosen.verification
     if ver:
         out["verification"] = {
             k: {f: m[f] for f in ("mean_diff_pct", "ci_low_pct", "ci_high_pct", "n", "verdict")}

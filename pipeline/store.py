@@ -54,6 +54,7 @@ CREATE TABLE IF NOT EXISTS cycles (
     n_front INTEGER,
     hypervolume REAL,
     infill_ids TEXT,                 -- JSON list: indices into the cycle's front of the re-simulated rows
+    infill_sim_ids TEXT,             -- JSON list: their simulations' ids, in the same order
     criterion_pct REAL,
     per_metric_pct TEXT,             -- JSON
     converged INTEGER,
@@ -92,7 +93,7 @@ def _decoded(rows, json_columns: tuple[str, ...]) -> list[dict]:
     for r in rows:
         d = dict(r)
         for k in json_columns:
-            d[k] = json.loads(d[k]) if d[k] else None
+            d[k] = json.loads(d[k]) if d.get(k) else None
         out.append(d)
     return out
 
@@ -119,10 +120,17 @@ class RunStore:
             self.db.execute("PRAGMA synchronous=NORMAL")
             if writer or create:
                 self.db.executescript(SCHEMA)
+                self._migrate()
             self.db.execute("SELECT COUNT(*) FROM simulations").fetchone()
         except sqlite3.DatabaseError as exc:
             self.close_lock()
             raise StoreError(f"{db} is not a crosswind run store ({exc}); use another --run-dir") from None
+
+    def _migrate(self) -> None:
+        """Columns added since a store was created (SQLite's CREATE TABLE IF NOT EXISTS keeps old tables)."""
+        have = {r["name"] for r in self.db.execute("PRAGMA table_info(cycles)").fetchall()}
+        if "infill_sim_ids" not in have:
+            self.db.execute("ALTER TABLE cycles ADD COLUMN infill_sim_ids TEXT")
 
     # --- locking
     def _take_lock(self) -> None:
@@ -313,7 +321,7 @@ class RunStore:
 
     def cycles(self) -> list[dict]:
         rows = self.db.execute("SELECT * FROM cycles ORDER BY cycle").fetchall()
-        return _decoded(rows, ("quality", "per_metric_pct", "infill_ids"))
+        return _decoded(rows, ("quality", "per_metric_pct", "infill_ids", "infill_sim_ids"))
 
     # --- artefacts
     def add_artefact(self, name: str, path: Path, kind: str) -> None:

@@ -120,3 +120,19 @@ def test_each_setting_is_written_once():
         src = o.decision if f.name.startswith("decision_") else o
         want = getattr(src, f.name.removeprefix("decision_") if src is o.decision else f.name)
         assert getattr(s, f.name) == (tuple(want) if isinstance(want, list) else want), f.name
+
+
+def test_a_config_hashes_the_same_wherever_the_checkout_lies(tmp_path):
+    """The study's identity does not contain the directory the files were read from: the same
+    configs copied elsewhere hash the same (a run directory resumes from a fresh clone), while a
+    changed value does not."""
+    import shutil
+
+    from pipeline.config import load
+
+    copy = tmp_path / "elsewhere" / "configs"
+    shutil.copytree(CONFIGS, copy)
+    here, there = load(CONFIGS / "quick_robust.yaml"), load(copy / "quick_robust.yaml")
+    assert '"base_dir"' in __import__("json").dumps(here.resolved, default=str)  # the paths are there …
+    assert here.config_hash == there.config_hash  # … but not in the identity
+    assert load(copy / "quick_robust.yaml", ["scenario.speed=300 km/h"]).config_hash != here.config_hash

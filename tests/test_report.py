@@ -237,23 +237,28 @@ def test_decision_is_confirmed_on_the_shortlists_simulations(report):
         assert e["score_simulated"] == (pytest.approx(ok[e["simulation_id"]]) if e["simulation_id"] in ok else None)
     best_short = min(ok[e["simulation_id"]] for e in short if e["simulation_id"] in ok)
     assert ok[chosen["simulation_id"]] == pytest.approx(min(ok.values()))
-    assert (chosen["source"] == "front") == (best_short == min(ok.values()))
+    assert chosen["from_front"] == (best_short == min(ok.values()))
     assert chosen["simulated"] == next(r for r in sims if r["id"] == chosen["simulation_id"])["metrics"]
     assert "Chosen on simulations (optimiser.decision.confirm: 3)" in report.read_text()
 
 
 def test_an_optimistic_front_is_warned_about(tmp_path):
     """The shortlist table warns when its designs simulate clearly worse than predicted, and only then."""
+    from optimise.choice import Candidate, Decision
     from pipeline.report import _Doc, _shortlist
 
     def html(pred, sim):
         doc = _Doc(tmp_path)
-        short = [
-            {"front_index": i, "simulation_id": i, "status": "ok", "score_predicted": p, "score_simulated": q}
+        short = tuple(
+            Candidate(front_index=i, simulation_id=i, status="ok", score_predicted=p, score_simulated=q)
             for i, (p, q) in enumerate(zip(pred, sim, strict=True))
-        ]
-        chosen = {"method": "min_worst_ratio", "simulation_id": 0, "score_simulated": sim[0], "status": "ok"}
-        _shortlist(doc, chosen, short, {})
+        )
+        chosen = Decision(
+            cycle=0, design={}, predicted={}, simulated={}, status="ok", simulation_id=0, from_front=True,
+            origin="candidate", method="min_worst_ratio", confirm=len(short), score_simulated=sim[0],
+            front_path=None, raw_front_path=None, n_polished=None, shortlist=short,
+        )  # fmt: skip
+        _shortlist(doc, chosen, {})
         return "".join(doc.html)
 
     assert "optimistic" in html([0.598, 0.598, 0.598], [0.735, 0.731, 0.772])  # the real GP loop's case
