@@ -448,8 +448,9 @@ class Coupling(Strict):
     their centres, ``height`` above rail (the centres of the car-body end faces, Jia et al. 2023).
 
     ``ivs``: inter-vehicle suspension — a coupler buffer that transmits nothing inside its
-    ``backlash`` (free play each way [m]) and ``coupler_stiffness`` beyond it (piecewise linear;
-    hysteresis not modelled), two longitudinal dampers ``damper`` [N·s/m] each at ±``damper_half_span``
+    ``backlash`` (free play each way [m]) and ``coupler_stiffness`` beyond it (piecewise linear), with
+    the draft gear's hysteresis as an ``unloading_ratio`` (see :func:`sim.parts.couplings.coupler_force`),
+    two longitudinal dampers ``damper`` [N·s/m] each at ±``damper_half_span``
     from the centre line (they also damp the relative yaw of the cars), and optional lateral and
     vertical stiffness of the coupling point. ``fixed``: a rigid connection, modelled as a stiff
     spring ``fixed_stiffness`` in all three directions (rotations free)."""
@@ -461,6 +462,16 @@ class Coupling(Strict):
     backlash: Length | None = Field(None, ge=0)
     damper: Damping | None = Field(None, ge=0)
     damper_half_span: Length | None = Field(None, ge=0)
+    unloading_ratio: float = Field(
+        1.0,
+        gt=0,
+        le=1,
+        description="draft-gear hysteresis: the buffer force while unloading (deflection returning) is this "
+        "fraction of its loading curve (1: elastic, no hysteresis; friction draft gears absorb energy this way)",
+    )
+    hysteresis_speed: Speed = Field(
+        "0.01 m/s", gt=0, description="relative speed over which the buffer passes from loading to unloading (tanh)"
+    )
     lateral_stiffness: Stiffness = Field("0 N/m", ge=0)
     vertical_stiffness: Stiffness = Field("0 N/m", ge=0)
     fixed_stiffness: Stiffness = Field("1e9 N/m", gt=0, description="numerical stand-in for a rigid connection")

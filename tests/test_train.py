@@ -45,9 +45,55 @@ def test_at_rest_each_car_stands_on_its_own_wheels():
 
 def test_coupler_transmits_nothing_inside_its_backlash_and_follows_its_stiffness_beyond():
     k, b = 2e7, 2e-3
-    assert coupler_force(0.0, k, b) == 0.0 and coupler_force(1.9e-3, k, b) == 0.0 and coupler_force(-2e-3, k, b) == 0.0
-    assert coupler_force(3e-3, k, b) == pytest.approx(k * 1e-3)
-    assert coupler_force(-5e-3, k, b) == pytest.approx(-k * 3e-3)
+    f = [coupler_force(u, 0.0, k, b) for u in (0.0, 1.9e-3, -2e-3)]
+    assert f == [0.0, 0.0, 0.0]
+    assert coupler_force(3e-3, 0.0, k, b) == pytest.approx(k * 1e-3)
+    assert coupler_force(-5e-3, 0.0, k, b) == pytest.approx(-k * 3e-3)
+
+
+@pytest.mark.parametrize("e", [1.0, 0.6, 0.3])
+def test_a_draft_gears_hysteresis_dissipates_the_area_between_its_branches(e):
+    """A slow closed cycle (0 -> u_max -> 0 at 0.1 m/s, far above the 0.01 m/s blend) in draft and in
+    buff: the work the buffer absorbs is the area between loading and unloading branches,
+    (1 − e)·k·(u_max − b)²/2 per side; an elastic buffer (e = 1) gives back all it took."""
+    k, b, umax, v = 2e7, 2e-3, 6e-3, 0.1
+    work = 0.0
+    for sign in (1.0, -1.0):
+        up = np.linspace(0.0, umax, 20001) * sign
+        for path, rate in ((up, sign * v), (up[::-1], -sign * v)):
+            f = coupler_force(path, rate, k, b, e)
+            work += np.trapezoid(f, path)
+    assert work == pytest.approx(2 * (1 - e) * k * (umax - b) ** 2 / 2, rel=1e-3, abs=1e-6)
+
+
+def test_hysteresis_in_the_couplers_stops_the_cars_surging_against_each_other():
+    """Traction on head and tail cars only (the middle one a trailer), couplers without dampers: the
+    step of traction sets the cars surging against each other. An elastic buffer returns the energy
+    and the surge lasts; a draft gear that unloads at 40 % of its loading force dissipates it
+    within half a second."""
+
+    def surge(e):
+        cp = (
+            "{kind: ivs, centre_distance: 25.75 m, height: 1.0 m, coupler_stiffness: 20 MN/m, backlash: 2 mm, "
+            f"damper: 0 N*s/m, damper_half_span: 0.6 m, unloading_ratio: {e}}}"
+        )
+        _, r = _run(
+            THREE,
+            f"scenario.train.couplings=[{cp}, {cp}]",
+            "scenario.train.cars=[{name: head}, {name: middle, motored: false}, {name: tail}]",
+            "scenario.drive={mode: traction, force: 5750 N, start_time: 0.3 s, ramp_time: 0.05 s}",
+            "scenario.wind.scale=0",
+        )
+        h = r["history"]
+        rel = h["carbody_per_car"]["head"]["longitudinal"] - h["carbody_per_car"]["middle"]["longitudinal"]
+        t = h["t"]
+        return np.ptp(rel[(t >= 0.3) & (t < 0.8)]), np.ptp(rel[(t >= 1.0) & (t < 1.5)])
+
+    elastic_start, elastic_late = surge(1.0)
+    hyst_start, hyst_late = surge(0.4)
+    assert elastic_start > 1e-3 and hyst_start > 1e-3  # both surge by more than a millimetre at first
+    assert elastic_late > 0.5 * elastic_start  # the elastic surge lasts (rolling contact damps it slowly)
+    assert hyst_late < 0.05 * elastic_late  # the draft gear's hysteresis has taken the energy out
 
 
 def _per_car_P(r, i):

@@ -12,7 +12,8 @@ couplings:
   #   (ASSUMPTION, the usual coupler height of EMUs);
   # coupler: an elastomer draft gear, free inside +-2 mm, then 20 MN/m (ASSUMPTION, order of
   #   EMU draft gears; Jia et al. 2023 use a measured curve with backlash and hysteresis they do
-  #   not print); dampers: two longitudinal inter-car dampers of 200 kN*s/m each, 0.6 m either
+  #   not print, so the buffer stays elastic here: unloading_ratio 1, the default; give e.g. 0.4
+  #   for a friction draft gear's hysteresis); dampers: two longitudinal inter-car dampers of 200 kN*s/m each, 0.6 m either
   #   side of the centre line, at the coupler height (ASSUMPTION; real ones sit higher on the
   #   car-body ends); lateral and vertical stiffness of the coupling point 0 (the coupler bar is
   #   pinned; windshield neglected).

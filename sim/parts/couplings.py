@@ -4,8 +4,12 @@ The coupling point lies midway between two car-body centres, at the coupling hei
 each car body sits there, so the connectors start undeflected.
 
 * ``ivs``: the coupler buffer, longitudinally free inside its backlash b and stiff beyond it,
-  F = k·(u − clamp(u, −b, b)) (a piecewise-linear stand-in for the impact-test curve; hysteresis
-  not modelled), laterally and vertically the coupling point's own stiffness; and two linear
+  F_el = k·(u − clamp(u, −b, b)) (a piecewise-linear stand-in for the impact-test curve), with the
+  draft gear's hysteresis as a loading and an unloading branch, F = F_el·(e + (1 − e)·s),
+  s = ½(1 + tanh(sign(F_el)·u̇ / v₀)): the loading curve while the deflection grows, e times it while
+  it returns (the loading/unloading-curve model of draft gears in longitudinal train dynamics, Cole,
+  Handbook of Railway Vehicle Dynamics, 2006; e = 1: elastic); laterally and vertically the coupling
+  point's own stiffness; and two linear
   longitudinal dampers at ±the damper half span, which also damp the cars' relative yaw;
 * ``fixed``: the rigid connection, a stiff spring in all three directions (rotations free), with
   5 % of its critical damping against one car body's mass so it does not ring.
@@ -25,10 +29,32 @@ from .links import Links
 esym = exu.symbolic
 
 
-def coupler_force(u: float, stiffness: float, backlash: float) -> float:
-    """Coupler buffer force [N] at longitudinal deflection ``u`` [m] (tension positive): zero
-    inside ±``backlash`` [m], ``stiffness`` [N/m] beyond."""
-    return stiffness * (u - min(max(u, -backlash), backlash))
+class _Numeric:
+    """The arithmetic :func:`coupler_force` needs, on floats and arrays."""
+
+    min, max, tanh, sign = staticmethod(np.minimum), staticmethod(np.maximum), staticmethod(np.tanh), np.sign
+
+    @staticmethod
+    def const(x):
+        return x
+
+
+class _Symbolic:
+    """The same on exudyn's symbolic expressions (the solver's compiled user function)."""
+
+    min, max, tanh, sign = esym.min, esym.max, esym.tanh, esym.sign
+    const = esym.Real
+
+
+def coupler_force(u, v, stiffness: float, backlash: float, unloading_ratio: float = 1.0, v0: float = 0.01, m=_Numeric):
+    """Coupler buffer force [N] at longitudinal deflection ``u`` [m] and its rate ``v`` [m/s]: zero
+    inside ±``backlash`` [m], ``stiffness`` [N/m] beyond while loading (|u| growing), times
+    ``unloading_ratio`` while unloading, blended over ``v0`` [m/s]. ``m``: the arithmetic (numbers,
+    or exudyn symbolic for the solver: one formula for both)."""
+    f = stiffness * (u - m.min(m.max(u, m.const(-backlash)), m.const(backlash)))
+    if unloading_ratio >= 1.0:
+        return f
+    return f * (unloading_ratio + (1.0 - unloading_ratio) * 0.5 * (1.0 + m.tanh(m.sign(f) * v / v0)))
 
 
 def add_coupling(mbs, cp: Coupling, front: Car, rear: Car, links: Links) -> list:
@@ -59,15 +85,11 @@ def add_coupling(mbs, cp: Coupling, front: Car, rear: Car, links: Links) -> list
         c = 0.05 * 2.0 * np.sqrt(k * front.vehicle.carbody.mass)
         connector(0.0, [k] * 3, [c] * 3)
         return []
-    k, b = cp.coupler_stiffness, cp.backlash
+    k, b, e, v0 = cp.coupler_stiffness, cp.backlash, cp.unloading_ratio, cp.hysteresis_speed
 
     def buffer_uf(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
-        u = displacement[0]
-        return [
-            k * (u - esym.min(esym.max(u, esym.Real(-b)), esym.Real(b))),
-            stiffness[1] * displacement[1],
-            stiffness[2] * displacement[2],
-        ]
+        f = coupler_force(displacement[0], velocity[0], k, b, e, v0, m=_Symbolic)
+        return [f, stiffness[1] * displacement[1], stiffness[2] * displacement[2]]
 
     sym = CreateSymbolicUserFunction(
         mbs, buffer_uf, "springForceUserFunction", itemTypeName="ObjectConnectorCartesianSpringDamper"
