@@ -13,6 +13,7 @@ import base64
 import html
 import io
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +23,7 @@ from optimise.infill import candidates
 from sim.metrics import METRIC_KEYS
 from sim.track import describe as describe_track
 from sim.wind import describe as describe_wind
+from surrogate.model import ModelMismatchError
 
 from . import figures
 from .histories import load_history
@@ -226,21 +228,31 @@ def _verification(doc, chosen: Decision | None, rob) -> None:
         doc.warning("Verification runs that failed: " + "; ".join(f"{k}: {v}" for k, v in ver["failed"].items()))
 
 
-def build_report(study) -> Path:
-    from surrogate.model import ModelMismatchError
+@dataclass(frozen=True)
+class _Ctx:
+    """What every section of the report reads."""
 
-    store, exp, sp = study.store, study.exp, study.space
-    out = store.subdir("report")
-    doc = _Doc(out)
-    limits = study.limits
-    sims = store.simulations()
-    bench = next((r for r in sims if r["origin"] == "benchmark" and r["status"] == "ok"), None)
-    stored = json.loads(store.get_meta("chosen") or "null")
-    chosen = Decision.from_dict(stored) if stored else None
-    cycles = [c for c in store.cycles() if c["stage"] == "evaluated"]
-    sc = exp.scenario
-    scen = study.scenario
+    study: object
+    store: object
+    exp: object
+    sp: object
+    out: object
+    doc: object
+    limits: object
+    sims: object
+    bench: object
+    chosen: object
+    cycles: object
+    sc: object
+    scen: object
+    bvec: object
+    cvec: object
+    rob: object
 
+
+def _what_was_studied(r: _Ctx) -> None:
+    """The title, what was studied and the load cases."""
+    study, exp, sp, doc, sc, scen = r.study, r.exp, r.sp, r.doc, r.sc, r.scen
     doc.heading(f"Crosswind suspension study: {exp.name}", 1)
     doc.para(exp.description.strip())
     doc.heading("What was studied")
@@ -287,9 +299,11 @@ def build_report(study) -> Path:
             name="load_cases",
         )
 
-    bvec = _vec(bench["metrics"]) if bench else None
-    cvec = _vec(chosen.simulated) if chosen else None
-    rob = study.robust
+
+def _outcome(r: _Ctx) -> None:
+    """The verdict on unseen track (robust studies) and the benchmark against the chosen design."""
+    doc, limits, sims, bench, chosen = r.doc, r.limits, r.sims, r.bench, r.chosen
+    bvec, cvec, rob = r.bvec, r.cvec, r.rob
     if rob is not None:
         _verification(doc, chosen, rob)
     doc.heading(
@@ -349,6 +363,11 @@ def build_report(study) -> Path:
     else:
         doc.para("No design has been chosen yet: run 'crosswind optimise'.")
 
+
+def _pareto_front(r: _Ctx) -> object:
+    """The front the design was chosen from; returns the final surrogate (None if unreadable)."""
+    study, store, sp, out, doc, limits, chosen = r.study, r.store, r.sp, r.out, r.doc, r.limits, r.chosen
+    cycles, bvec, cvec = r.cycles, r.bvec, r.cvec
     model, front = None, None
     if cycles:
         last = cycles[-1]
@@ -385,7 +404,12 @@ def build_report(study) -> Path:
             header=",".join(sp.names + list(METRIC_KEYS)),
             comments="",
         )
+    return model
 
+
+def _chosen_design(r: _Ctx) -> None:
+    """The chosen design, its predicted and simulated metrics and the decision's shortlist."""
+    sp, doc, sims, chosen = r.sp, r.doc, r.sims, r.chosen
     if chosen:
         doc.heading("Chosen design")
         doc.table(
@@ -419,6 +443,10 @@ def build_report(study) -> Path:
         if len(chosen.shortlist) > 1:
             _shortlist(doc, chosen, {r["id"]: r for r in sims})
 
+
+def _convergence_and_quality(r: _Ctx) -> None:
+    """The loop's convergence and the surrogate's quality."""
+    store, exp, doc, sims, cycles = r.store, r.exp, r.doc, r.sims, r.cycles
     if cycles:
         doc.heading("Convergence")
         n_sims = [
@@ -483,6 +511,10 @@ def build_report(study) -> Path:
                 f"{q.get('criterion_pct_held_out', float('nan')):.1f} %."
             )
 
+
+def _histories(r: _Ctx) -> None:
+    """Time histories, the train and where each maximum occurred."""
+    study, sp, doc, sims, bench, chosen = r.study, r.sp, r.doc, r.sims, r.bench, r.chosen
     if bench is not None:
         doc.heading("Time histories, wheelset 2")
         root = study.store.root
@@ -539,15 +571,10 @@ def build_report(study) -> Path:
         if locs:
             doc.table(["design", "metric", "maximum", "where", "time [s]", "distance [m]"], locs, name="max_locations")
 
-    if model is not None:
-        doc.heading("Sensitivity")
-        st, s1 = _sobol(study, model)
-        doc.figure(
-            figures.sensitivity(st, s1, sp.names),
-            "sensitivity",
-            "Sobol indices of the design variables for each metric (SALib, Saltelli sampling on the surrogate)",
-        )
 
+def _reproducibility(r: _Ctx) -> None:
+    """Hashes, seeds and versions."""
+    study, store, exp, doc, sims, scen = r.study, r.store, r.exp, r.doc, r.sims, r.scen
     doc.heading("Reproducibility")
     prov = json.loads(store.get_meta("provenance") or "{}")
     doc.table(
@@ -571,6 +598,42 @@ def build_report(study) -> Path:
         ],
         name="reproducibility",
     )
+
+
+def build_report(study) -> Path:
+    """The run's report (HTML with its figures, Markdown, CSV tables) from the run store; it only
+    renders what the stages stored, it simulates nothing."""
+
+    store, exp, sp = study.store, study.exp, study.space
+    out = store.subdir("report")
+    doc = _Doc(out)
+    limits = study.limits
+    sims = store.simulations()
+    bench = next((r for r in sims if r["origin"] == "benchmark" and r["status"] == "ok"), None)
+    stored = json.loads(store.get_meta("chosen") or "null")
+    chosen = Decision.from_dict(stored) if stored else None
+    cycles = [c for c in store.cycles() if c["stage"] == "evaluated"]
+    sc = exp.scenario
+    scen = study.scenario
+
+    bvec = _vec(bench["metrics"]) if bench else None
+    cvec = _vec(chosen.simulated) if chosen else None
+    r = _Ctx(study, store, exp, sp, out, doc, limits, sims, bench, chosen, cycles, sc, scen, bvec, cvec, study.robust)
+    _what_was_studied(r)
+    _outcome(r)
+    model = _pareto_front(r)
+    _chosen_design(r)
+    _convergence_and_quality(r)
+    _histories(r)
+    if model is not None:
+        doc.heading("Sensitivity")
+        st, s1 = _sobol(study, model)
+        doc.figure(
+            figures.sensitivity(st, s1, sp.names),
+            "sensitivity",
+            "Sobol indices of the design variables for each metric (SALib, Saltelli sampling on the surrogate)",
+        )
+    _reproducibility(r)
 
     style = (
         "body{font-family:sans-serif;max-width:1150px;margin:2em auto;color:#222;line-height:1.4}"
