@@ -56,9 +56,9 @@ def run(speed_kmh: float, csv: Path, settle: float = 5.0, extra: tuple[str, ...]
         ],
     )
     r = simulate(loaded.experiment.build_scenario(), history=True)
-    if r["status"] != "ok":
-        return {"unstable": True, "why": r["status"], "early": float("nan"), "late": float("nan")}
-    h = r["history"]
+    if r.status != "ok":
+        return {"unstable": True, "why": r.status, "early": float("nan"), "late": float("nan")}
+    h = r.history
     t, y = h["t"], h["wheelset_lateral"][0]
     early = np.std(y[(t > t_bump) & (t < t_bump + 1.0)])
     late = np.std(y[t > t[-1] - 1.5])

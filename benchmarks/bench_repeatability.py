@@ -51,15 +51,15 @@ def run_one(config: str, design_si: dict, seed: int) -> dict:
 
     sc = with_track_seed(load(config).experiment.build_scenario(), seed)
     r = simulate(sc, design_si, history=True)
-    out = {"status": r["status"], "reason": r["reason"], "wall_time_s": r["wall_time_s"], "metrics": {}}
-    if r["status"] == "ok":
-        h = r["history"]
+    out = {"status": r.status, "reason": r.reason, "wall_time_s": r.wall_time_s, "metrics": {}}
+    if r.status == "ok":
+        h = r.history
         for name, pp in METHODS.items():
             m = compute_metrics(
                 h["P_solver"],
                 h["Q_solver"],
                 h["t_solver"],
-                static_wheel_load=r["static_wheel_load_kN"] * 1e3,
+                static_wheel_load=r.static_wheel_load_kN * 1e3,
                 pp=pp,
                 output_rate=sc.solver.output_rate,
                 speed=sc.speed,

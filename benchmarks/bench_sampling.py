@@ -55,8 +55,8 @@ def main() -> None:
         wall = time.perf_counter() - t0
         if hasattr(ex, "close"):
             ex.close()
-        ok = sum(r["status"] == "ok" for r in got.values())
-        sims = [r["wall_time_s"] for r in got.values() if r["wall_time_s"]]
+        ok = sum(r.status == "ok" for r in got.values())
+        sims = [r.wall_time_s for r in got.values() if r.wall_time_s]
         rates[label] = 60 * args.n / wall
         print(
             f"{label:30s} {wall:6.1f} s wall, {rates[label]:5.1f} simulations/min, {ok}/{args.n} ok, "

@@ -50,7 +50,7 @@ def timed(sc, floor=False):
 
 def lowpassed_forces(sc):
     r = simulate(sc, history=True)
-    h = r["history"]
+    h = r.history
     t = h["t_solver"]
     sos = butter(4, 20.0, fs=1.0 / np.median(np.diff(t)), output="sos")
     # compare away from the zero-phase filter's edge transients (first and last 0.5 s)
@@ -113,7 +113,7 @@ def main() -> None:
     t0 = time.perf_counter()
     r_ref, P_ref, Q_ref = lowpassed_forces(fine)
     t_ref = time.perf_counter() - t0
-    p_st = r["static_wheel_load_kN"] * 1e3
+    p_st = r.static_wheel_load_kN * 1e3
     dP = np.abs(P - P_ref).max()
     dQ = np.abs(Q - Q_ref).max()
     print(
@@ -123,8 +123,8 @@ def main() -> None:
     print(f"  P: {dP:8.1f} N = {100 * dP / p_st:.2f} % of the static wheel load {p_st / 1e3:.1f} kN")
     print(f"  Q: {dQ:8.1f} N = {100 * dQ / np.abs(Q_ref).max():.2f} % of max |Q| {np.abs(Q_ref).max() / 1e3:.1f} kN")
     print("benchmark design metrics (raw maxima at 255 Hz), h and h/10:")
-    for k, v in r["metrics"].items():
-        print(f"  {k:28s} {v:10.4f}   {r_ref['metrics'][k]:10.4f}")
+    for k, v in r.metrics.items():
+        print(f"  {k:28s} {v:10.4f}   {r_ref.metrics[k]:10.4f}")
 
 
 if __name__ == "__main__":

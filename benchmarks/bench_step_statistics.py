@@ -43,7 +43,7 @@ def run_one(config: str, step: float, seed: int, sets: tuple[str, ...] = ()) -> 
     sc = with_track_seed(load(config, list(sets)).experiment.build_scenario(), seed)
     sc = sc.model_copy(update={"solver": sc.solver.model_copy(update={"step": step})})
     r = simulate(sc)
-    return {"status": r["status"], "reason": r["reason"], "wall_time_s": r["wall_time_s"], "metrics": r["metrics"]}
+    return {"status": r.status, "reason": r.reason, "wall_time_s": r.wall_time_s, "metrics": r.metrics}
 
 
 def main() -> None:

@@ -47,7 +47,7 @@ def run_one(config: str, scale: float, seed: int) -> dict:
     ov = [f"scenario.track.irregularity.amplitude_scale={scale:.6g}"]
     sc = with_track_seed(load(config, ov).experiment.build_scenario(), seed)
     r = simulate(sc)
-    return {"status": r["status"], "reason": r["reason"], "metrics": r["metrics"], "wall_time_s": r["wall_time_s"]}
+    return {"status": r.status, "reason": r.reason, "metrics": r.metrics, "wall_time_s": r.wall_time_s}
 
 
 class Runs:

@@ -86,9 +86,9 @@ def bracket_search(
                         "x": x,
                         "value": value,
                         "holds": ok,
-                        "status": res.get("status"),
-                        "reason": res.get("reason"),
-                        "wall_time_s": res.get("wall_time_s"),
+                        "status": res.status,
+                        "reason": res.reason,
+                        "wall_time_s": res.wall_time_s,
                     }
                 )
             # the lowest failing value bounds the answer; a holding value above it (a non-monotonic

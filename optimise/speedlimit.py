@@ -19,6 +19,7 @@ import numpy as np
 from sampling.runner import run_batch
 from sim.metrics import EXTRA_KEYS, LOWER_IS_WORSE, METRIC_KEYS
 from sim.params import Scenario
+from sim.result import SimResult
 from sim.transforms import full_unloading_stop, with_radius, with_speed, with_wind, without_early_stop
 
 from .bracket import Bracket, SearchError, bracket_search
@@ -40,10 +41,10 @@ class Criterion:
         if self.metric not in METRIC_KEYS + EXTRA_KEYS:
             raise SearchError(f"criterion metric {self.metric!r} is not one of {sorted(METRIC_KEYS + EXTRA_KEYS)}")
 
-    def holds(self, result: dict) -> tuple[bool, float | None]:
+    def holds(self, result: SimResult) -> tuple[bool, float | None]:
         """Whether a simulation result meets the criterion, and the metric's value."""
-        value = (result.get("metrics") or {}).get(self.metric)
-        if result.get("status") != "ok" or value is None or not np.isfinite(value):
+        value = (result.metrics or {}).get(self.metric)
+        if not result.ok or value is None or not np.isfinite(value):
             return False, value
         return not self.broken_by(float(value)), float(value)
 
@@ -101,11 +102,11 @@ def _evaluator(make: Callable[[int, float], Scenario], design_si: dict, executor
     return evaluate
 
 
-def _stop_undecided(result: dict, criterion: Criterion) -> bool:
+def _stop_undecided(result: SimResult, criterion: Criterion) -> bool:
     """An ``unloaded`` early stop whose metric does not (yet) break the criterion."""
-    if result.get("status") != "unloaded":
+    if result.status != "unloaded":
         return False
-    value = (result.get("metrics") or {}).get(criterion.metric)
+    value = (result.metrics or {}).get(criterion.metric)
     if value is None or not np.isfinite(value):
         return True
     return not criterion.broken_by(float(value))

@@ -39,9 +39,9 @@ def _multibody(config: Path, force: float, moment: float, *, history: str | None
         sets.append(f"scenario.wind.history={history}")
     sc = load(config, sets).experiment.build_scenario()
     r = simulate(sc, history=True)
-    if r["status"] != "ok":
-        raise RuntimeError(f"multibody run failed: {r['reason']}")
-    h = r["history"]
+    if not r.ok:
+        raise RuntimeError(f"multibody run failed: {r.reason}")
+    h = r.history
     P = h["P"]
     ratio = ((P[0::2] - P[1::2]) / (P[0::2] + P[1::2])).mean(axis=0)  # leeward = left for wind from the right
     return h["t"], ratio

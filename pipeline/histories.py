@@ -55,12 +55,12 @@ def simulate_histories(study, chosen_design: dict[str, float] | None, log=print)
             continue
         log(f"simulating the {name} design's time histories for the report")
         r = simulate(sc, sp.to_si(x), history=True)
-        if r["status"] != "ok":
-            log(f"{name}: no histories ({r['status']}: {r['reason']})")
+        if not r.ok:
+            log(f"{name}: no histories ({r.status}: {r.reason})")
             continue
-        h = {k: v for k, v in r["history"].items() if not k.endswith("_solver") and isinstance(v, np.ndarray)}
-        if r.get("per_car"):
-            h["per_car_json"] = np.array(json.dumps(r["per_car"]))
+        h = {k: v for k, v in r.history.items() if not k.endswith("_solver") and isinstance(v, np.ndarray)}
+        if r.per_car:
+            h["per_car_json"] = np.array(json.dumps(r.per_car))
         study.store.subdir("histories")
         np.savez(_path(study.store.root, name), design=np.asarray(x, dtype=float), **h)
         done.append(name)

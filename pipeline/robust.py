@@ -18,7 +18,10 @@ from sampling.cases import combine
 from sampling.realisations import RobustSpec, aggregate, paired_difference, with_track_seed
 from sampling.runner import run_batch
 from sim.metrics import METRIC_KEYS
+from sim.result import SimResult
 from sim.simulate import model_hash
+
+from .store import stored_result
 
 
 def _runs(cases, seeds, design_si: dict, design: dict, role: str) -> tuple[list[tuple], list, dict]:
@@ -40,12 +43,12 @@ def robust_hash(spec: RobustSpec, rows: list[tuple]) -> str:
     return hashlib.sha256("|".join([head, *(f"{r[2]}:{r[3]}:{r[0]}" for r in rows)]).encode()).hexdigest()[:24]
 
 
-def _per_seed(rows: list[dict], n_cases: int) -> list[tuple[int, dict]]:
+def _per_seed(rows: list[dict], n_cases: int) -> list[tuple[int, SimResult]]:
     """Realisation rows (seed-major, cases in order) as [(seed, result worst over the cases)]."""
     out = []
     for i in range(0, len(rows), n_cases):
         group = rows[i : i + n_cases]
-        res = [(r["load_case"], r) for r in group]
+        res = [(r["load_case"], stored_result(r)) for r in group]
         out.append((group[0]["seed"], res[0][1] if n_cases == 1 else combine(res)))
     return out
 
@@ -101,7 +104,7 @@ def simulate_robust(study, X: np.ndarray, origin: str, cycle: int | None, execut
         result = aggregate(_per_seed(rows, len(cases)), spec)
         store.record(design_id, result)
         if progress:
-            progress.advance(result.get("status") == "ok")
+            progress.advance(result.ok)
 
     run_realisations(study, plans, executor, on_done)
     if progress:
@@ -118,24 +121,24 @@ def verify(study, designs: dict[str, dict], executor) -> dict:
         name: _runs(cases, spec.verify_seeds, space.to_si(space.vector(d, check_bounds=False)), d, "verify")
         for name, d in designs.items()
     }
-    per: dict[str, dict[int, dict]] = {}
+    per: dict[str, dict[int, SimResult]] = {}
 
     def on_done(name, rows):
         per[name] = dict(_per_seed(rows, len(cases)))
 
     run_realisations(study, plans, executor, on_done)
     chosen, bench = per["chosen"], per["benchmark"]
-    both = [s for s in spec.verify_seeds if chosen[s]["status"] == "ok" and bench[s]["status"] == "ok"]
+    both = [s for s in spec.verify_seeds if chosen[s].ok and bench[s].ok]
     failed = {
-        f"{name} seed {s}": f"{per[name][s]['status']}: {per[name][s].get('reason')}"
+        f"{name} seed {s}": f"{per[name][s].status}: {per[name][s].reason}"
         for name in ("chosen", "benchmark")
         for s in spec.verify_seeds
-        if per[name][s]["status"] != "ok"
+        if not per[name][s].ok
     }
     metrics = {}
     for k in METRIC_KEYS:
-        c = np.array([chosen[s]["metrics"][k] for s in both])
-        b = np.array([bench[s]["metrics"][k] for s in both])
+        c = np.array([chosen[s].metrics[k] for s in both])
+        b = np.array([bench[s].metrics[k] for s in both])
         metrics[k] = paired_difference(c, b) if len(both) else None
     return {
         "seeds": list(spec.verify_seeds),
@@ -143,8 +146,8 @@ def verify(study, designs: dict[str, dict], executor) -> dict:
         "failed": failed,
         "metrics": metrics,
         "verdict": verdict(metrics),
-        "chosen": {str(s): chosen[s]["metrics"] for s in both},
-        "benchmark": {str(s): bench[s]["metrics"] for s in both},
+        "chosen": {str(s): chosen[s].metrics for s in both},
+        "benchmark": {str(s): bench[s].metrics for s in both},
     }
 
 

@@ -18,12 +18,12 @@ def run_single(loaded: Loaded, design: str, *, save_history: Path | None = None,
     space = exp.design_space_obj()
     x = space.read_design(design)
     result = simulate_worst_case(tuple(loaded.scenarios), space.to_si(x), history=save_history is not None)
-    hist = result.pop("history", None)
+    hist = result.history
     keys = (
         "status", "reason", "metrics", "per_car", "max_location", "simulated_time_s", "wall_time_s", "model_hash",
-        "cases",
+        "cases", "train_speed_kmh",
     )  # fmt: skip
-    out = {k: result[k] for k in keys if k in result}
+    out = {k: v for k, v in result.to_dict().items() if k in keys}
     out["design"] = space.as_dict(x)
     if hist is not None and save_history is not None:
         save_history.mkdir(parents=True, exist_ok=True)

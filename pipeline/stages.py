@@ -138,7 +138,7 @@ def simulate_designs(study: Study, X: np.ndarray, origin: str, cycle: int | None
     def on_result(tid, result):
         study.store.record(tid, result)
         if progress:
-            progress.advance(result.get("status") == "ok")
+            progress.advance(result.ok)
 
     if tasks:
         run_batch(

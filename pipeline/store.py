@@ -24,6 +24,8 @@ from typing import Any
 
 import yaml
 
+from sim.result import SimResult
+
 from .errors import StoreError
 
 SCHEMA = """
@@ -85,6 +87,19 @@ CREATE TABLE IF NOT EXISTS artefacts (
 
 OK_STATUS = "ok"
 DONE_STATUSES = ("ok", "failed", "diverged", "flange_climb", "solver_failed", "error", "timeout")
+
+
+def stored_result(row: dict) -> SimResult:
+    """The simulation result a stored row (of simulations or realisations) holds."""
+    return SimResult(
+        status=row["status"],
+        reason=row["reason"],
+        metrics=row["metrics"],
+        max_location=row["max_location"],
+        simulated_time_s=row["simulated_time_s"],
+        wall_time_s=row["wall_time_s"],
+        model_hash=row["model_hash"],
+    )
 
 
 def _decoded(rows, json_columns: tuple[str, ...]) -> list[dict]:
@@ -228,22 +243,22 @@ class RunStore:
                     ids.append(int(row["id"]))
         return ids
 
-    def record(self, sim_id: int, result: dict) -> None:
+    def record(self, sim_id: int, result: SimResult) -> None:
         """Commit one finished simulation (any status) immediately."""
         self._record("simulations", sim_id, result)
 
-    def _record(self, table: str, row_id: int, result: dict) -> None:
+    def _record(self, table: str, row_id: int, result: SimResult) -> None:
         with self.transaction() as db:
             db.execute(
                 f"UPDATE {table} SET status = ?, reason = ?, metrics = ?, max_location = ?, wall_time_s = ?,"
                 " simulated_time_s = ?, attempts = attempts + 1, finished_at = ? WHERE id = ?",
                 (
-                    result.get("status", "error"),
-                    result.get("reason"),
-                    json.dumps(result.get("metrics")),
-                    json.dumps(result.get("max_location")),
-                    result.get("wall_time_s"),
-                    result.get("simulated_time_s"),
+                    result.status,
+                    result.reason,
+                    json.dumps(result.metrics),
+                    json.dumps(result.max_location),
+                    result.wall_time_s,
+                    result.simulated_time_s,
                     time.time(),
                     row_id,
                 ),
@@ -269,7 +284,7 @@ class RunStore:
                     ids.append(int(row["id"]))
         return ids
 
-    def record_realisation(self, run_id: int, result: dict) -> None:
+    def record_realisation(self, run_id: int, result: SimResult) -> None:
         """Commit one finished realisation run (any status) immediately."""
         self._record("realisations", run_id, result)
 

@@ -14,6 +14,7 @@ import hashlib
 
 from sim.metrics import worst_index
 from sim.params import Scenario
+from sim.result import SimResult
 
 
 def cases_hash(cases: tuple[tuple[str, Scenario], ...], design_si: dict[str, float]) -> str:
@@ -27,29 +28,34 @@ def cases_hash(cases: tuple[tuple[str, Scenario], ...], design_si: dict[str, flo
     return hashlib.sha256("|".join(parts).encode()).hexdigest()[:24]
 
 
-_KEPT = ("per_car", "train_speed_kmh")  # where a run has them: a train's metrics per car, the speed under a drive
+def _part(r: SimResult) -> dict:
+    """What a combined result keeps of each run: status, reason, metrics, and where set, the
+    train's metrics per car and the speed under a drive."""
+    keep = {"status": r.status, "reason": r.reason, "metrics": r.metrics}
+    if r.per_car is not None:
+        keep["per_car"] = r.per_car
+    if r.train_speed_kmh is not None:
+        keep["train_speed_kmh"] = r.train_speed_kmh
+    return keep
 
 
-def combined_skeleton(results: list[tuple[object, dict]], key: str) -> dict:
-    """The result several runs [(label, result)] make together, before its metrics: ok, the summed
-    simulated and wall times, and each run's status, reason and metrics under ``key``."""
+def combined_skeleton(results: list[tuple[object, SimResult]], key: str) -> dict:
+    """The fields of the result several runs [(label, result)] make together, before its metrics:
+    ok, the summed simulated and wall times, and each run's :func:`_part` under ``key``."""
     return {
         "status": "ok",
         "reason": None,
         "metrics": None,
         "max_location": None,
-        "simulated_time_s": sum(r.get("simulated_time_s") or 0.0 for _, r in results),
-        "wall_time_s": sum(r.get("wall_time_s") or 0.0 for _, r in results),
-        key: {
-            str(name): {**{k: r.get(k) for k in ("status", "reason", "metrics")}, **{k: r[k] for k in _KEPT if k in r}}
-            for name, r in results
-        },
+        "simulated_time_s": sum(r.simulated_time_s or 0.0 for _, r in results),
+        "wall_time_s": sum(r.wall_time_s or 0.0 for _, r in results),
+        key: {str(name): _part(r) for name, r in results},
     }
 
 
-def worst_per_car(results: list[tuple[object, dict]]) -> dict | None:
+def worst_per_car(results: list[tuple[object, SimResult]]) -> dict | None:
     """A train's metrics per car, each the worst over the runs (None unless every run has them)."""
-    per = [r.get("per_car") for _, r in results]
+    per = [r.per_car for _, r in results]
     if not per or any(p is None for p in per):
         return None
     out: dict = {}
@@ -61,34 +67,32 @@ def worst_per_car(results: list[tuple[object, dict]]) -> dict | None:
     return out
 
 
-def combine(results: list[tuple[str, dict]]) -> dict:
+def combine(results: list[tuple[str, SimResult]]) -> SimResult:
     """One result from per-case results [(name, result)]: worst metrics, first failure."""
     out = combined_skeleton(results, "cases")
-    bad = [(n, r) for n, r in results if r.get("status") != "ok"]
+    bad = [(n, r) for n, r in results if not r.ok]
     if bad:
         name, r = bad[0]
-        out["status"] = r.get("status")
-        out["reason"] = f"load case {name!r}: {r.get('reason')}"
-    have = [(n, r) for n, r in results if r.get("metrics")]
+        out["status"] = r.status
+        out["reason"] = f"load case {name!r}: {r.reason}"
+    have = [(n, r) for n, r in results if r.metrics]
     if len(have) == len(results):  # a case without metrics (diverged, error) leaves no worst value
         metrics, where = {}, {}
-        for key in have[0][1]["metrics"]:
-            vals = [(r["metrics"][key], n, r) for n, r in have if key in r["metrics"]]
+        for key in have[0][1].metrics:
+            vals = [(r.metrics[key], n, r) for n, r in have if key in r.metrics]
             pick = vals[worst_index(key, [v[0] for v in vals])]
             metrics[key] = pick[0]
-            loc = dict((pick[2].get("max_location") or {}).get(key) or {})
+            loc = dict((pick[2].max_location or {}).get(key) or {})
             loc["case"] = pick[1]
             where[key] = loc
         out["metrics"], out["max_location"] = metrics, where
-        per_car = worst_per_car(have)
-        if per_car is not None:
-            out["per_car"] = per_car
-    return out
+        out["per_car"] = worst_per_car(have)
+    return SimResult(**out)
 
 
 def simulate_worst_case(
     cases: tuple[tuple[str, Scenario], ...], design_si: dict[str, float], *, history: bool = False
-) -> dict:
+) -> SimResult:
     """Worker entry point: the design in every case, combined (see :func:`combine`); one case
     is simply simulated. ``history``: keep the first case's time histories."""
     from sim.simulate import simulate
@@ -96,9 +100,4 @@ def simulate_worst_case(
     if len(cases) == 1:
         return simulate(cases[0][1], design_si, history=history)
     results = [(name, simulate(sc, design_si, history=history and i == 0)) for i, (name, sc) in enumerate(cases)]
-    hist = results[0][1].pop("history", None)
-    out = combine(results)
-    out["model_hash"] = cases_hash(cases, design_si)
-    if hist is not None:
-        out["history"] = hist
-    return out
+    return combine(results).replace(model_hash=cases_hash(cases, design_si), history=results[0][1].history)

@@ -26,6 +26,7 @@ import numpy as np
 
 from sim.metrics import LOWER_IS_WORSE
 from sim.params import Scenario, SpectrumIrregularity
+from sim.result import SimResult
 
 from .cases import combined_skeleton
 
@@ -96,31 +97,31 @@ def aggregate_values(values, spec: RobustSpec, *, lower_is_worse: bool = False) 
     return float(sign * out)
 
 
-def aggregate(results: list[tuple[int, dict]], spec: RobustSpec) -> dict:
+def aggregate(results: list[tuple[int, SimResult]], spec: RobustSpec) -> SimResult:
     """One result of a design from its per-seed results [(seed, result)], each already worst over
     the load cases. ``ok`` only when every seed is; otherwise the first failure, its reason naming
     the seed, and no metrics (a missing seed leaves the aggregate unknown). ``max_location`` is the
     worst seed's location of each maximum, with ``realisation`` = that seed; ``realisations`` keeps
     every seed's status and metrics."""
     out = combined_skeleton(results, "realisations")
-    bad = [(s, r) for s, r in results if r.get("status") != "ok"]
+    bad = [(s, r) for s, r in results if not r.ok]
     if bad:
         seed, r = bad[0]
-        out["status"] = r.get("status")
-        out["reason"] = f"track realisation (seed {seed}): {r.get('reason')}"
-        return out
+        out["status"] = r.status
+        out["reason"] = f"track realisation (seed {seed}): {r.reason}"
+        return SimResult(**out)
     metrics, where = {}, {}
-    for key in results[0][1]["metrics"]:
+    for key in results[0][1].metrics:
         low = key in LOWER_IS_WORSE
-        vals = np.array([r["metrics"][key] for _, r in results], dtype=float)
+        vals = np.array([r.metrics[key] for _, r in results], dtype=float)
         metrics[key] = aggregate_values(vals, spec, lower_is_worse=low)
         worst = int(np.argmin(vals) if low else np.argmax(vals))
         seed, r = results[worst]
-        loc = dict((r.get("max_location") or {}).get(key) or {})
+        loc = dict((r.max_location or {}).get(key) or {})
         loc["realisation"] = int(seed)
         where[key] = loc
     out["metrics"], out["max_location"] = metrics, where
-    return out
+    return SimResult(**out)
 
 
 def paired_difference(chosen: np.ndarray, benchmark: np.ndarray, *, confidence: float = 0.95) -> dict:

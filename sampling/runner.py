@@ -12,9 +12,10 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from sim.params import Scenario
+from sim.result import SimResult
 
 
-def simulate_design(scenario: Scenario, design_si: dict[str, float]) -> dict:
+def simulate_design(scenario: Scenario, design_si: dict[str, float]) -> SimResult:
     """Worker entry point: one simulation (imports the model inside the worker process)."""
     from sim.simulate import simulate
 
@@ -27,7 +28,7 @@ def run_batch(
     executor,
     *,
     retries: int = 1,
-    on_result: Callable[[int, dict], None],
+    on_result: Callable[[int, SimResult], None],
     on_retry: Callable[[int, str], None] | None = None,
     fn: Callable = simulate_design,
 ) -> dict[str, int]:
@@ -50,15 +51,11 @@ def run_batch(
                         on_retry(tid, outcome["reason"])
                     again.append((tid, (scen(tid), designs[tid])))
                     continue
-                result = {
-                    "status": "timeout" if outcome["kind"] == "timeout" else "failed",
-                    "reason": f"{outcome['kind']}: {outcome['reason']} (after {attempts[tid]} attempts)",
-                    "metrics": None,
-                    "max_location": None,
-                    "wall_time_s": None,
-                    "simulated_time_s": None,
-                }
-            counts[result["status"]] = counts.get(result["status"], 0) + 1
+                result = SimResult.failure(
+                    "timeout" if outcome["kind"] == "timeout" else "failed",
+                    f"{outcome['kind']}: {outcome['reason']} (after {attempts[tid]} attempts)",
+                )
+            counts[result.status] = counts.get(result.status, 0) + 1
             on_result(tid, result)
         queue_ = again
     return counts

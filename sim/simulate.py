@@ -17,6 +17,7 @@ import numpy as np
 
 from .metrics import compute_metrics, wheel_forces, worst_index
 from .params import Scenario, apply_scenario_design
+from .result import STOPS_WITH_METRICS, SimResult
 
 # Bump when the model's physics change, or when a parameter's default changes: both invalidate
 # stored results. A new parameter whose default keeps the old behaviour needs no bump: hashes
@@ -122,13 +123,14 @@ def _metrics(built, sc: Scenario, forces: dict, t: np.ndarray, q: np.ndarray) ->
     return out
 
 
-def simulate(scenario: Scenario, design_si: dict[str, float] | None = None, *, history: bool = False) -> dict:
+def simulate(scenario: Scenario, design_si: dict[str, float] | None = None, *, history: bool = False) -> SimResult:
     """Simulate ``scenario`` with the design variables ``design_si`` (SI units).
 
-    Returns a JSON-serialisable dict: status, reason, metrics, max_location,
-    simulated_time_s, wall_time_s, model_hash, and with a drive ``train_speed_kmh`` (start, end);
-    with ``history`` also ``history`` (arrays at the output rate: t [s], the train's speed [m/s],
-    P and Q of every wheel [N], carbody lateral acceleration [m/s²] and roll [rad]).
+    Returns a :class:`sim.result.SimResult`: status, reason, metrics, max_location,
+    simulated_time_s, wall_time_s, model_hash, for a train ``per_car``, with a drive
+    ``train_speed_kmh`` (start, end); with ``history`` also ``history`` (arrays at the output rate:
+    t [s], the train's speed [m/s], P and Q of every wheel [N], carbody lateral acceleration [m/s²]
+    and roll [rad]).
     """
     from .model import build, solver_settings  # exudyn-heavy import kept local
 
@@ -180,7 +182,7 @@ def simulate(scenario: Scenario, design_si: dict[str, float] | None = None, *, h
             )
         if stop is not None:
             out["status"], out["reason"] = stop
-        if stop is None or stop[0] in ("flange_climb", "wheel_lift", "unloaded"):
+        if stop is None or stop[0] in STOPS_WITH_METRICS:
             if t.size > 10:
                 out.update(_metrics(built, sc, forces, t, q))
         out["static_wheel_load_kN"] = built.static_wheel_load / 1e3
@@ -222,4 +224,4 @@ def simulate(scenario: Scenario, design_si: dict[str, float] | None = None, *, h
         out["status"] = "error"
         out["reason"] = f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=3)}"[:2000]
     out["wall_time_s"] = time.perf_counter() - t0
-    return out
+    return SimResult(**out)

@@ -44,19 +44,21 @@ def test_bad_load_cases_are_refused_with_the_case_named(tmp_path):
 
 
 def test_combine_keeps_the_worst_metric_and_the_case_that_set_it():
-    a = {"status": "ok", "metrics": {"derailment_coefficient": 0.3, "nadal_margin": 1.0},
-         "max_location": {"derailment_coefficient": {"where": "wheelset 1 left"}}, "wall_time_s": 2.0}  # fmt: skip
-    b = {"status": "flange_climb", "reason": "wheelset 2 shifted", "wall_time_s": 1.0,
-         "metrics": {"derailment_coefficient": 0.9, "nadal_margin": 0.2},
-         "max_location": {"derailment_coefficient": {"where": "wheelset 2 right"}}}  # fmt: skip
+    from sim.result import SimResult
+
+    a = SimResult("ok", metrics={"derailment_coefficient": 0.3, "nadal_margin": 1.0},
+                  max_location={"derailment_coefficient": {"where": "wheelset 1 left"}}, wall_time_s=2.0)  # fmt: skip
+    b = SimResult("flange_climb", reason="wheelset 2 shifted", wall_time_s=1.0,
+                  metrics={"derailment_coefficient": 0.9, "nadal_margin": 0.2},
+                  max_location={"derailment_coefficient": {"where": "wheelset 2 right"}})  # fmt: skip
     r = combine([("straight", a), ("curve", b)])
-    assert r["metrics"] == {"derailment_coefficient": 0.9, "nadal_margin": 0.2}  # margin: the smallest
-    assert r["max_location"]["derailment_coefficient"] == {"where": "wheelset 2 right", "case": "curve"}
-    assert r["status"] == "flange_climb" and "curve" in r["reason"]
-    assert r["cases"]["straight"]["status"] == "ok" and r["wall_time_s"] == 3.0
-    diverged = combine([("straight", a), ("curve", {"status": "diverged", "reason": "impact", "metrics": None})])
-    assert diverged["metrics"] is None and diverged["status"] == "diverged"  # no worst value without the case
-    assert diverged["cases"]["straight"]["metrics"] == a["metrics"]
+    assert r.metrics == {"derailment_coefficient": 0.9, "nadal_margin": 0.2}  # margin: the smallest
+    assert r.max_location["derailment_coefficient"] == {"where": "wheelset 2 right", "case": "curve"}
+    assert r.status == "flange_climb" and "curve" in r.reason
+    assert r.cases["straight"]["status"] == "ok" and r.wall_time_s == 3.0
+    diverged = combine([("straight", a), ("curve", SimResult("diverged", reason="impact"))])
+    assert diverged.metrics is None and diverged.status == "diverged"  # no worst value without the case
+    assert diverged.cases["straight"]["metrics"] == a.metrics
 
 
 @pytest.mark.slow

@@ -30,8 +30,8 @@ CURVE = (
 def _run(*extra):
     sc = scenario(*CURVE, *extra)
     r = simulate(sc, history=True)
-    assert r["status"] == "ok", r["reason"]
-    h = r["history"]
+    assert r.status == "ok", r.reason
+    h = r.history
     window = h["t"] > 4.0  # every wheelset well inside the circle, transients from the transition gone
     return sc, r, h, window
 
@@ -67,7 +67,7 @@ def test_layout_heading_versine_and_balance_cant():
 @pytest.mark.slow
 def test_balanced_cant_leaves_no_net_lateral_force_nor_unloading():
     sc, r, h, w = _run("scenario.track.layout.balance_speed=250 km/h")
-    p_st = r["static_wheel_load_kN"] * 1e3
+    p_st = r.static_wheel_load_kN * 1e3
     P, Q = h["P"][:, w], h["Q"][:, w]
     assert abs(Q.sum(axis=0).mean()) < 0.005 * p_st  # the pseudo-forces cancel
     assert np.abs(Q[0::2] + Q[1::2]).max() < 0.1 * p_st  # only the bogies' steering forces remain
@@ -76,7 +76,7 @@ def test_balanced_cant_leaves_no_net_lateral_force_nor_unloading():
     # centre line below it, it sits inwards by the versine a²/(2R) with the suspension unloaded
     a_b = sc.vehicle.geometry.semi_bogie_distance
     assert h["carbody_lateral"][w].mean() == pytest.approx(a_b**2 / (2 * 4000.0), abs=1.5e-3)
-    loc = r["max_location"]["wheelset_lateral_force_kN"]
+    loc = r.max_location["wheelset_lateral_force_kN"]
     assert loc["segment"] in ("transition in", "circle", "transition out") and loc["track_position_m"] > 0
 
 

@@ -21,7 +21,7 @@ JIA_CARS = "scenario.train.cars=[{name: head}, {name: middle, motored: false}, {
 def _run(*sets, end="2 s"):
     sc = scenario(*SMOOTH, f"scenario.solver.end_time={end}", *sets)
     r = simulate(sc, history=True)
-    assert r["status"] == "ok", r["reason"]
+    assert r.status == "ok", r.reason
     return sc, r
 
 
@@ -36,7 +36,7 @@ def test_train_speed_changes_by_net_tread_force_over_its_mass(drive):
     speed, the wheelsets' own motion included) is the net force over the mass — with the
     wheelsets' rotary inertia I_yy/r0², whose spin speeds up or slows down with the train."""
     sc, r = _run(drive)
-    h = r["history"]
+    h = r.history
     a = _slope(h["t"], h["train_speed"])
     v = sc.vehicle
     force = 4 * 5.75e3 if "traction" in drive else -30e3
@@ -50,7 +50,7 @@ def test_train_speed_changes_by_net_tread_force_over_its_mass(drive):
     late = h["t"] >= 1.0
     x_total = h["X"][:, late].sum(axis=0).mean()
     assert x_total == pytest.approx(car_mass(v) * a, rel=0.02)
-    assert r["train_speed_kmh"]["end"] == pytest.approx(sc.speed * 3.6 + a * 2.0 * 3.6, abs=0.2)
+    assert r.train_speed_kmh["end"] == pytest.approx(sc.speed * 3.6 + a * 2.0 * 3.6, abs=0.2)
 
 
 def test_driven_wheels_spin_faster_than_they_roll_and_braked_wheels_slower():
@@ -58,15 +58,15 @@ def test_driven_wheels_spin_faster_than_they_roll_and_braked_wheels_slower():
     V/r0, a braked one slower (longitudinal creepage of the sign of the force)."""
     for drive, sign in ((TRACTION, 1.0), (BRAKING, -1.0)):
         _, r = _run(drive, end="1.5 s")
-        x = r["history"]["X"][:, -30:].mean(axis=1)  # every wheel, forward positive
+        x = r.history["X"][:, -30:].mean(axis=1)  # every wheel, forward positive
         assert np.all(sign * x > 0.0)
 
 
 def test_without_a_drive_the_speed_stays_constant():
     """No drive: the reference motion is the constant scenario speed, the wheelsets keep to it."""
     sc, r = _run(end="0.5 s")
-    assert sc.drive is None and reference_motion(sc).constant and "train_speed_kmh" not in r
-    assert np.abs(r["history"]["train_speed"] - sc.speed).max() < 1e-3  # m/s
+    assert sc.drive is None and reference_motion(sc).constant and r.train_speed_kmh is None
+    assert np.abs(r.history["train_speed"] - sc.speed).max() < 1e-3  # m/s
 
 
 def test_a_braking_that_would_stop_the_train_is_refused_with_its_figures():
@@ -86,7 +86,7 @@ def test_couplers_pull_the_trailer_and_a_fixed_train_moves_as_one_body():
     couplers together give the middle car its share of the acceleration — each beyond its
     backlash, following its stiffness — and a fixed connection keeps the car bodies together."""
     sc, r = _run("scenario.train=trains/crh380a_three_car_ivs.yaml", JIA_CARS, TRACTION, end="3 s")
-    h, cp = r["history"], sc.train.couplings[0]
+    h, cp = r.history, sc.train.couplings[0]
     a = _slope(h["t"], h["train_speed"])
     assert a == pytest.approx(8 * 5.75e3 / effective_mass(sc), rel=0.01)
     # each car body's coupling points: its centre's x plus its pitch θ times the points' height
@@ -94,19 +94,19 @@ def test_couplers_pull_the_trailer_and_a_fixed_train_moves_as_one_body():
     dz = cp.height - sc.vehicle.carbody.cg_height
     x = {name: c["longitudinal"] + c["pitch"] * dz for name, c in h["carbody_per_car"].items()}
     late = h["t"] >= 2.0
-    pull = np.array([coupler_force(d, cp.coupler_stiffness, cp.backlash) for d in (x["head"] - x["middle"])[late]])
-    push = np.array([coupler_force(d, cp.coupler_stiffness, cp.backlash) for d in (x["tail"] - x["middle"])[late]])
+    pull = coupler_force((x["head"] - x["middle"])[late], 0.0, cp.coupler_stiffness, cp.backlash)
+    push = coupler_force((x["tail"] - x["middle"])[late], 0.0, cp.coupler_stiffness, cp.backlash)
     share = effective_mass(sc) / 3 * a
     assert pull.mean() + push.mean() == pytest.approx(share, rel=0.01)
     assert pull.mean() > 0.2 * share and push.mean() > 0.2 * share  # both couplers beyond their backlash
 
     sc, r = _run("scenario.train=trains/crh380a_three_car_fixed.yaml", JIA_CARS, TRACTION, end="3 s")
-    x = np.array([c["longitudinal"] + c["pitch"] * dz for c in r["history"]["carbody_per_car"].values()])
+    x = np.array([c["longitudinal"] + c["pitch"] * dz for c in r.history["carbody_per_car"].values()])
     gap = x[:-1] - x[1:]  # front car's coupling point ahead of the next car's [m]
     assert np.abs(gap).max() < 5e-5  # m: the car bodies move as one, within 0.05 mm
     # ... and the stand-in spring deflects by the force it carries, half the trailer's share each
     k_fixed = sc.train.couplings[0].fixed_stiffness
-    late = r["history"]["t"] >= 2.0
+    late = r.history["t"] >= 2.0
     assert gap[0, late].mean() == pytest.approx(share / 2 / k_fixed, rel=0.1)
     assert gap[1, late].mean() == pytest.approx(-share / 2 / k_fixed, rel=0.1)
 
@@ -120,8 +120,8 @@ def test_a_freely_spinning_wheelset_carries_no_net_tread_force():
     sets = ("scenario.track=tracks/straight_smooth.yaml", "scenario.solver.end_time=3 s")
     for spin in ("free", "fixed"):
         r = simulate(scenario(*sets, f"scenario.solver.wheelset_spin={spin}"), history=True)
-        assert r["status"] == "ok", r["reason"]
-        x = r["history"]["X"][:, -60:].mean(axis=1).reshape(4, 2)  # (wheelset, L/R) [N]
+        assert r.status == "ok", r.reason
+        x = r.history["X"][:, -60:].mean(axis=1).reshape(4, 2)  # (wheelset, L/R) [N]
         net, scale = np.abs(x.sum(axis=1)), np.abs(x).max(axis=1)
         if spin == "free":
             assert np.all(net <= 0.05 * scale + 20.0)

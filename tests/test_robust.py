@@ -28,19 +28,21 @@ def test_aggregates_of_known_samples():
 def test_a_design_is_ok_only_when_every_realisation_is_and_says_which_set_each_maximum():
     spec = RobustSpec((7, 8, 9), "mean")
 
+    from sim.result import SimResult
+
     def res(qp, status="ok"):
-        return {"status": status, "reason": None if status == "ok" else "wheelset 2 climbed", "metrics": {
-            "derailment_coefficient": qp, "nadal_margin": 1 - qp}, "max_location": {
-            "derailment_coefficient": {"where": "wheelset 2 left"}, "nadal_margin": {"where": "x"}}}  # fmt: skip
+        return SimResult(status, reason=None if status == "ok" else "wheelset 2 climbed", metrics={
+            "derailment_coefficient": qp, "nadal_margin": 1 - qp}, max_location={
+            "derailment_coefficient": {"where": "wheelset 2 left"}, "nadal_margin": {"where": "x"}})  # fmt: skip
 
     out = aggregate([(7, res(0.2)), (8, res(0.5)), (9, res(0.3))], spec)
-    assert out["status"] == "ok" and out["metrics"]["derailment_coefficient"] == pytest.approx(1 / 3)
-    assert out["max_location"]["derailment_coefficient"] == {"where": "wheelset 2 left", "realisation": 8}
-    assert out["max_location"]["nadal_margin"]["realisation"] == 8  # the smallest margin
-    assert set(out["realisations"]) == {"7", "8", "9"}
+    assert out.status == "ok" and out.metrics["derailment_coefficient"] == pytest.approx(1 / 3)
+    assert out.max_location["derailment_coefficient"] == {"where": "wheelset 2 left", "realisation": 8}
+    assert out.max_location["nadal_margin"]["realisation"] == 8  # the smallest margin
+    assert set(out.realisations) == {"7", "8", "9"}
     bad = aggregate([(7, res(0.2)), (8, res(0.9, "flange_climb")), (9, res(0.3))], spec)
-    assert bad["status"] == "flange_climb" and bad["metrics"] is None
-    assert bad["reason"] == "track realisation (seed 8): wheelset 2 climbed"
+    assert bad.status == "flange_climb" and bad.metrics is None
+    assert bad.reason == "track realisation (seed 8): wheelset 2 climbed"
 
 
 def test_paired_difference_matches_a_t_interval_and_says_the_verdict():
@@ -150,8 +152,8 @@ def test_a_robust_study_stores_every_realisation_aggregates_verifies_and_resumes
     bench = next(d for d in designs if d["origin"] == "benchmark")
     plain = simulate(with_track_seed(sc, 12), study.space.to_si(study.space.vector(bench["design"])))
     stored = next(r for r in runs if r["seed"] == 12 and r["design"] == bench["design"])
-    assert stored["metrics"] == pytest.approx(plain["metrics"], rel=1e-9)
-    assert bench["metrics"]["derailment_coefficient"] != pytest.approx(plain["metrics"]["derailment_coefficient"])
+    assert stored["metrics"] == pytest.approx(plain.metrics, rel=1e-9)
+    assert bench["metrics"]["derailment_coefficient"] != pytest.approx(plain.metrics["derailment_coefficient"])
 
     # a run killed after one realisation finished: only the missing one is simulated again
     lost = runs[3]
@@ -195,14 +197,15 @@ def test_load_cases_and_realisations_combine_worst_case_per_seed_then_aggregate(
     from pipeline.robust import _per_seed
 
     def row(seed, case, qp):
-        return {"seed": seed, "load_case": case, "status": "ok", "reason": None,
-                "metrics": {"derailment_coefficient": qp}, "max_location": {"derailment_coefficient": {}}}  # fmt: skip
+        return {"seed": seed, "load_case": case, "status": "ok", "reason": None, "model_hash": f"{seed}{case}",
+                "metrics": {"derailment_coefficient": qp}, "max_location": {"derailment_coefficient": {}},
+                "simulated_time_s": 1.0, "wall_time_s": 1.0}  # fmt: skip
 
     rows = [row(1, "straight", 0.2), row(1, "curve", 0.5), row(2, "straight", 0.4), row(2, "curve", 0.3)]
     per = _per_seed(rows, 2)
     assert [s for s, _ in per] == [1, 2]
-    assert [r["metrics"]["derailment_coefficient"] for _, r in per] == [0.5, 0.4]
-    assert per[0][1]["max_location"]["derailment_coefficient"]["case"] == "curve"
+    assert [r.metrics["derailment_coefficient"] for _, r in per] == [0.5, 0.4]
+    assert per[0][1].max_location["derailment_coefficient"]["case"] == "curve"
     out = aggregate(per, RobustSpec((1, 2), "mean"))
-    assert out["metrics"]["derailment_coefficient"] == pytest.approx(0.45)
-    assert out["max_location"]["derailment_coefficient"] == {"case": "curve", "realisation": 1}
+    assert out.metrics["derailment_coefficient"] == pytest.approx(0.45)
+    assert out.max_location["derailment_coefficient"] == {"case": "curve", "realisation": 1}

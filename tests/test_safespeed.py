@@ -8,6 +8,7 @@ import pytest
 
 from optimise.bracket import Bracket, SearchError, bracket_search
 from optimise.speedlimit import Criterion, safe_speed
+from sim.result import SimResult
 from sim.transforms import ScenarioError, with_speed
 
 from .conftest import CONFIGS, scenario
@@ -30,7 +31,7 @@ def _fake(threshold, calls):
         out = {}
         for i, x in asks:
             value = x / threshold[i] * 0.9  # reaches the 0.9 limit at the threshold
-            out.setdefault(i, []).append((x, {"status": "ok", "metrics": {"en14067_unloading": value}}))
+            out.setdefault(i, []).append((x, SimResult("ok", metrics={"en14067_unloading": value})))
         return out
 
     return evaluate
@@ -52,10 +53,10 @@ def test_bracket_search_narrows_every_bracket_in_lock_step():
 
 def test_a_failed_or_derailed_run_counts_as_failing_and_is_kept():
     c = Criterion("en14067_unloading", 0.9)
-    assert c.holds({"status": "flange_climb", "metrics": {"en14067_unloading": 0.5}}) == (False, 0.5)
-    assert c.holds({"status": "failed", "metrics": None}) == (False, None)
+    assert c.holds(SimResult("flange_climb", metrics={"en14067_unloading": 0.5})) == (False, 0.5)
+    assert c.holds(SimResult("failed")) == (False, None)
     margin = Criterion("nadal_margin", 0.0)  # higher is better
-    assert margin.holds({"status": "ok", "metrics": {"nadal_margin": 0.2}})[0]
+    assert margin.holds(SimResult("ok", metrics={"nadal_margin": 0.2}))[0]
     with pytest.raises(SearchError, match="not one of"):
         Criterion("unloading", 0.9)
 
@@ -145,13 +146,13 @@ def test_an_early_unloading_stop_fails_only_runs_whose_full_metric_fails():
         sc = with_speed(with_wind(with_radius(base, radius), wind), v_kmh / 3.6)
         early = simulate(stopping_early(sc, crit))
         full = simulate(without_early_stop(sc))
-        assert full["status"] in ("ok", "wheel_lift", "flange_climb"), full["reason"]
-        if early["status"] == "unloaded":
+        assert full.status in ("ok", "wheel_lift", "flange_climb"), full.reason
+        if early.status == "unloaded":
             stopped += 1
-            assert crit.broken_by(early["metrics"]["en14067_unloading"]), early
-            assert crit.broken_by(full["metrics"]["en14067_unloading"]), (v_kmh, wind, radius, full["metrics"])
-        elif full["status"] == "ok":  # not stopped: the run is the full run
-            assert early["metrics"]["en14067_unloading"] == pytest.approx(full["metrics"]["en14067_unloading"])
+            assert crit.broken_by(early.metrics["en14067_unloading"]), early
+            assert crit.broken_by(full.metrics["en14067_unloading"]), (v_kmh, wind, radius, full.metrics)
+        elif full.status == "ok":  # not stopped: the run is the full run
+            assert early.metrics["en14067_unloading"] == pytest.approx(full.metrics["en14067_unloading"])
     assert stopped >= 1  # 45 m/s across the track at 350 km/h unloads the leeward side completely
 
 
@@ -194,11 +195,11 @@ def test_an_unloaded_stop_whose_metric_holds_is_simulated_again_in_full():
             for tid, (sc, _design) in queue:
                 self.calls.append((tid, sc.solver.stop_at_full_unloading))
                 if sc.solver.stop_at_full_unloading and tid == 0:
-                    r = {"status": "unloaded", "metrics": {"en14067_unloading": 0.5}}
+                    r = SimResult("unloaded", metrics={"en14067_unloading": 0.5})
                 elif sc.solver.stop_at_full_unloading and tid == 1:
-                    r = {"status": "unloaded", "metrics": {"en14067_unloading": 1.0}}
+                    r = SimResult("unloaded", metrics={"en14067_unloading": 1.0})
                 else:
-                    r = {"status": "ok", "metrics": {"en14067_unloading": 0.6}}
+                    r = SimResult("ok", metrics={"en14067_unloading": 0.6})
                 yield tid, {"kind": "result", "value": r}
 
     base = scenario("scenario.solver.stop_at_full_unloading=true")
@@ -206,4 +207,4 @@ def test_an_unloaded_stop_whose_metric_holds_is_simulated_again_in_full():
     out = _evaluator(lambda i, x: base, {}, ex, 0, Criterion("en14067_unloading", 0.9))([(0, 1.0), (0, 2.0)])
     assert ex.calls == [(0, True), (1, True), (0, False)]
     (first, r0), (second, r1) = out[0]
-    assert (first, r0["status"], second, r1["status"]) == (1.0, "ok", 2.0, "unloaded")
+    assert (first, r0.status, second, r1.status) == (1.0, "ok", 2.0, "unloaded")

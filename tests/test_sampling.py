@@ -61,7 +61,7 @@ def test_runner_retries_then_records_failure_and_carries_on():
         fn=helpers.boom,
     )
     assert counts == {"failed": 2}
-    assert "after 2 attempts" in recorded[1]["reason"]
+    assert "after 2 attempts" in recorded[1].reason
 
 
 @pytest.mark.slow
@@ -84,8 +84,8 @@ def test_dask_local_cluster_gives_the_same_results_as_the_local_pool():
         run_batch(tasks, sc, ex, on_result=lambda i, r: dask.__setitem__(i, r))
     finally:
         ex.close()
-    assert all(r["status"] == "ok" for r in local.values())
-    assert {i: r["metrics"] for i, r in local.items()} == {i: r["metrics"] for i, r in dask.items()}
+    assert all(r.status == "ok" for r in local.values())
+    assert {i: r.metrics for i, r in local.items()} == {i: r.metrics for i, r in dask.items()}
 
 
 def test_local_pool_keeps_its_workers_between_runs_and_drops_an_abandoned_runs_results():

@@ -5,12 +5,13 @@ import pytest
 
 from pipeline.errors import StoreError
 from pipeline.store import RunStore
+from sim.result import SimResult
 
 
 def test_plan_is_idempotent_and_results_survive_reopen(tmp_path):
     with RunStore(tmp_path / "run") as st:
         ids = st.plan([("h1", {"a": 1}), ("h2", {"a": 2})], "lhs")
-        st.record(ids[0], {"status": "ok", "metrics": {"m": 1.0}, "wall_time_s": 1.0})
+        st.record(ids[0], SimResult("ok", metrics={"m": 1.0}, wall_time_s=1.0))
     with RunStore(tmp_path / "run") as st:  # a new process after a kill sees the same rows
         again = st.plan([("h1", {"a": 1}), ("h2", {"a": 2}), ("h3", {"a": 3})], "lhs")
         assert again[:2] == ids
@@ -44,7 +45,7 @@ def test_config_binding_refuses_another_experiment(tmp_path):
 def test_export_dataframe(tmp_path):
     with RunStore(tmp_path / "run") as st:
         (i,) = st.plan([("h1", {"c1": 10.0})], "benchmark")
-        st.record(i, {"status": "ok", "metrics": {"derailment_coefficient": 0.3}})
+        st.record(i, SimResult("ok", metrics={"derailment_coefficient": 0.3}))
         df = st.dataframe()
     assert list(df["design.c1"]) == [10.0] and list(df["metric.derailment_coefficient"]) == [0.3]
 

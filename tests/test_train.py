@@ -17,7 +17,7 @@ FIXED = "scenario.train=trains/crh380a_three_car_fixed.yaml"
 def _run(*sets, end="1.5 s"):
     sc = scenario(SMOOTH, f"scenario.solver.end_time={end}", "scenario.wind.ramp_time=0.5 s", *sets)
     r = simulate(sc, history=True)
-    assert r["status"] == "ok", r["reason"]
+    assert r.status == "ok", r.reason
     return sc, r
 
 
@@ -25,9 +25,9 @@ def test_a_one_car_train_is_the_single_car_model():
     one = "scenario.train={cars: [{name: head}], couplings: []}"
     sc0, r0 = _run(end="1 s")
     sc1, r1 = _run(one, end="1 s")
-    np.testing.assert_array_equal(r1["history"]["P"], r0["history"]["P"])
-    np.testing.assert_array_equal(r1["history"]["Q"], r0["history"]["Q"])
-    assert r1["metrics"] == r0["metrics"]
+    np.testing.assert_array_equal(r1.history["P"], r0.history["P"])
+    np.testing.assert_array_equal(r1.history["Q"], r0.history["Q"])
+    assert r1.metrics == r0.metrics
     # a config without a train keeps its model hash (existing results stay valid)
     assert sc0.train is None and model_hash(sc0) != model_hash(sc1)
 
@@ -38,7 +38,7 @@ def test_at_rest_each_car_stands_on_its_own_wheels():
     sc, r = _run(THREE, no_wind, "scenario.wind.scale=0", end="0.5 s")
     v = sc.vehicle
     weight = GRAVITY * (v.carbody.mass + 2 * v.bogie.mass + 4 * v.wheelset.mass)
-    P = r["history"]["P"][:, -20:].mean(axis=1)
+    P = r.history["P"][:, -20:].mean(axis=1)
     for i in range(3):
         assert P[8 * i : 8 * i + 8].sum() == pytest.approx(weight, rel=2e-3)
 
@@ -84,7 +84,7 @@ def test_hysteresis_in_the_couplers_stops_the_cars_surging_against_each_other():
             "scenario.drive={mode: traction, force: 5750 N, start_time: 0.3 s, ramp_time: 0.05 s}",
             "scenario.wind.scale=0",
         )
-        h = r["history"]
+        h = r.history
         rel = h["carbody_per_car"]["head"]["longitudinal"] - h["carbody_per_car"]["middle"]["longitudinal"]
         t = h["t"]
         return np.ptp(rel[(t >= 0.3) & (t < 0.8)]), np.ptp(rel[(t >= 1.0) & (t < 1.5)])
@@ -97,7 +97,7 @@ def test_hysteresis_in_the_couplers_stops_the_cars_surging_against_each_other():
 
 
 def _per_car_P(r, i):
-    return r["history"]["P"][8 * i : 8 * i + 8]
+    return r.history["P"][8 * i : 8 * i + 8]
 
 
 @pytest.mark.slow
@@ -116,9 +116,9 @@ def test_cars_behave_alone_when_nothing_couples_them_and_not_when_fixed():
     _, fixed = _run(FIXED, spin)
     for i, wind in enumerate(("paper_head_car_15ms", "paper_middle_car_15ms", "paper_tail_car_15ms")):
         _, alone = _run(f"scenario.wind=loads/{wind}.yaml", "scenario.wind.ramp_time=2 s", spin)  # as the train's
-        np.testing.assert_allclose(_per_car_P(train, i), alone["history"]["P"], rtol=1e-6, atol=1.0)
+        np.testing.assert_allclose(_per_car_P(train, i), alone.history["P"], rtol=1e-6, atol=1.0)
         if i == 1:
-            middle_alone = alone["history"]["P"]
+            middle_alone = alone.history["P"]
     # the middle car (12.6 kN side force) alone vs pulled by the head car (50.7 kN) through a fixed joint
     diff = np.abs(_per_car_P(fixed, 1)[:, -50:].mean(1) - middle_alone[:, -50:].mean(1)).max()
     assert diff > 500.0  # N: more than 0.8 % of the static wheel load moves between the wheels
@@ -126,12 +126,12 @@ def test_cars_behave_alone_when_nothing_couples_them_and_not_when_fixed():
 
 def test_train_metrics_are_the_worst_over_its_cars_and_name_the_car():
     _, r = _run(THREE)
-    per = r["per_car"]
+    per = r.per_car
     assert set(per) == {"head", "middle", "tail"}
-    for key, value in r["metrics"].items():
+    for key, value in r.metrics.items():
         values = [per[c][key] for c in per]
         assert value == (min(values) if key == "nadal_margin" else max(values))
-        assert r["max_location"][key]["where"].startswith(r["max_location"][key]["car"] + " car, ")
+        assert r.max_location[key]["where"].startswith(r.max_location[key]["car"] + " car, ")
 
 
 def test_bad_train_input_is_refused_naming_the_train():

@@ -75,8 +75,8 @@ def test_gust_history_and_position_timing():
 
 def _unloading(r):
     """EN 14067-6 unloading ΔQ/Q0 of the more unloaded bogie against time."""
-    P = r["history"]["P"]
-    p_st = r["static_wheel_load_kN"] * 1e3
+    P = r.history["P"]
+    p_st = r.static_wheel_load_kN * 1e3
     sides = [P[0:4:2].sum(0), P[1:4:2].sum(0), P[4:8:2].sum(0), P[5:8:2].sum(0)]
     return 1.0 - np.min(sides, axis=0) / 2.0 / p_st
 
@@ -84,7 +84,7 @@ def _unloading(r):
 def _run(*sets, end):
     sc = scenario(SMOOTH, f"scenario.solver.end_time={end}", *sets)
     r = simulate(sc, history=True)
-    assert r["status"] == "ok", r["reason"]
+    assert r.status == "ok", r.reason
     return r
 
 
@@ -101,8 +101,8 @@ def test_gust_unloads_more_than_the_steady_wind_of_the_same_mean():
         "scenario.wind.history.hold_time=2 s",
         end="6 s",
     )
-    assert gust["metrics"]["en14067_unloading"] > 1.5 * steady["metrics"]["en14067_unloading"]
-    assert gust["max_location"]["en14067_unloading"]["time_s"] > 2.5  # during the gust, not the ramp
+    assert gust.metrics["en14067_unloading"] > 1.5 * steady.metrics["en14067_unloading"]
+    assert gust.max_location["en14067_unloading"]["time_s"] > 2.5  # during the gust, not the ramp
 
 
 @pytest.mark.slow
@@ -120,7 +120,7 @@ def test_harmonic_wind_at_the_sway_frequency_resonates():
             end="14.5 s",
         )
         u = _unloading(r)
-        late = r["history"]["t"] > 7.0
+        late = r.history["t"] > 7.0
         amp[f] = u[late].max() - u[late].min()
     # the linear response (measured: 0.073 / 0.156 / 0.070 at 0.25, 1 and 2.5 f_n; under the full load
     # the flange impacts of the leading wheelset answer the 1.5 Hz forcing too, 0.47 there)
