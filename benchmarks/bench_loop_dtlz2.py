@@ -118,27 +118,27 @@ def run(
         n = len(X)
         for mark in (300, budget):  # the front of the surrogate trained on the first `mark` evaluations
             if mark not in out and n >= mark:
-                Xp = front["X"]
+                Xp = front.X
                 if final_polish:
                     problem = surrogate_problem(model, prob.space, np.full(5, 3.0), ls)
-                    Xp = polished(model, front, problem, X)["X"]
+                    Xp = polished(model, front, problem, X).X
                 out[mark] = (
-                    *indicators(prob(front["X"]), pf),
+                    *indicators(prob(front.X), pf),
                     archive_igd(Y, pf),
                     indicators(prob(Xp), pf)[0],
-                    float(GD(pf)(prob(front["X"]))),
+                    float(GD(pf)(prob(front.X))),
                 )
         if n >= budget:
             break
         if strategy == "optimistic":
             front.update(optimistic_pool(model, prob.space, np.full(5, 3.0), ls, c, X_train=X, Y_train=Y))
         idx = select(
-            front["F"],
+            front.F,
             min(k, budget - n),
             strategy,
             seed=seed + c,
-            std=front.get("std"),
-            pool_lcb=front.get("pool_lcb"),
+            std=front.std,
+            pool_lcb=front.pool_lcb,
         )
         Xc, Fc = candidates(front)
         Xs, Fs = Xc[idx], Fc[idx]

@@ -72,7 +72,7 @@ def store_loop(seed: int, ensemble: int, store: Path) -> None:
             path.write_bytes(pickle.dumps({"model": model, "front": front, "X": X, "Y": Y, "ls": ls}))
         if len(X) >= MARKS[-1]:
             return
-        idx = select(front["F"], min(20, MARKS[-1] - len(X)), "uncertainty", seed=seed + c, std=front.get("std"))
+        idx = select(front.F, min(20, MARKS[-1] - len(X)), "uncertainty", seed=seed + c, std=front.std)
         Xs = candidates(front)[0][idx]
         X, Y = np.vstack([X, Xs]), np.vstack([Y, prob(Xs)])
         c += 1
@@ -95,7 +95,7 @@ def rules(path: Path) -> dict[str, float]:
     prob = ShiftedProblem("dtlz2", 9, 5)
     igd = IGD(prob.pareto_front())
     b = pickle.loads(path.read_bytes())
-    m, X0, F0 = b["model"], b["front"]["X"], b["front"]["F"]
+    m, X0, F0 = b["model"], b["front"].X, b["front"].F
     problem = surrogate_problem(m, prob.space, LIMITS, b["ls"], b["X"], b["Y"])
     Xn = descend(m.predict, X0, F0, prob.space)
     S0 = m.predict(X0)[1]

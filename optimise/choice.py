@@ -44,7 +44,7 @@ class Decision:
     def assemble(
         cls,
         choice: dict,
-        front: dict,
+        front,
         rows: list[dict],
         data_rows: list[dict],
         *,
@@ -63,7 +63,7 @@ class Decision:
         ``predict(X)`` -> (mean, std) of the final surrogate."""
         from_front = choice["data_index"] is None
         if from_front:
-            row, predicted = rows[choice["pick"]], front["F"][choice["index"]]
+            row, predicted = rows[choice["pick"]], front.F[choice["index"]]
         else:
             row = data_rows[choice["data_index"]]
             predicted = predict(np.asarray(choice["x"], float)[None, :])[0][0]
@@ -82,7 +82,7 @@ class Decision:
             score_simulated=float(score) if np.isfinite(score) else None,
             front_path=front_path,
             raw_front_path=raw_front_path,
-            n_polished=front.get("n_polished"),
+            n_polished=front.n_polished,
             shortlist=tuple(
                 Candidate(
                     front_index=int(j),

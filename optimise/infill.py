@@ -7,12 +7,9 @@ import numpy as np
 STRATEGIES = ("random", "spread", "uncertainty", "optimistic")
 
 
-def candidates(front: dict) -> tuple[np.ndarray, np.ndarray]:
-    """Designs X (n, d) and predicted (mean) metrics F (n, m) the infill indices refer to:
-    the optimistic pool's rows first when the cycle has one, then the front's."""
-    if front.get("pool_X") is not None and len(front["pool_X"]):
-        return np.vstack([front["pool_X"], front["X"]]), np.vstack([front["pool_F"], front["F"]])
-    return front["X"], front["F"]
+def candidates(front) -> tuple[np.ndarray, np.ndarray]:
+    """The rows the infill indices refer to (:meth:`optimise.front.Front.candidates`)."""
+    return front.candidates()
 
 
 def _farthest(Z: np.ndarray, cand: np.ndarray, chosen: list[int], k: int) -> list[int]:

@@ -20,6 +20,7 @@ from surrogate.model import SurrogateFitError
 
 from .criterion import accuracy_criterion
 from .decision import best_finite, hypervolume, scores, shortlist
+from .front import Front
 from .infill import candidates, select
 from .nsga import run_nsga3
 from .polish import polish_front
@@ -38,8 +39,8 @@ class Recorder(Protocol):
     def save_cycle(self, cycle: int, **fields) -> None: ...
     def load_surrogate(self, cycle: int): ...
     def save_surrogate(self, cycle: int, model) -> str: ...
-    def load_front(self, cycle: int) -> dict | None: ...
-    def save_front(self, cycle: int, front: dict) -> str: ...
+    def load_front(self, cycle: int) -> Front | None: ...
+    def save_front(self, cycle: int, front: Front) -> str: ...
 
 
 @dataclass(frozen=True)
@@ -97,7 +98,7 @@ def optimise_on(
     cycle: int,
     X_train: np.ndarray | None = None,
     Y_train: np.ndarray | None = None,
-) -> dict:
+) -> Front:
     """NSGA-III on the surrogate; front X, F (predicted), std where available."""
     problem = surrogate_problem(model, space, limits, s, X_train, Y_train)
     front = run_nsga3(
@@ -105,9 +106,8 @@ def optimise_on(
     )
     if s.polish == "every_cycle":
         front = polished(model, front, problem, X_train)
-    _, std = model.predict(front["X"]) if len(front["X"]) else (None, None)
-    front["std"] = std
-    return front
+    _, std = model.predict(front.X) if len(front.X) else (None, None)
+    return front.replace(std=std)
 
 
 def surrogate_problem(model, space, limits, s: LoopSettings, X_train=None, Y_train=None) -> SurrogateProblem:
@@ -122,24 +122,22 @@ def surrogate_problem(model, space, limits, s: LoopSettings, X_train=None, Y_tra
     return SurrogateProblem(model.predict, space, n_obj=len(limits), limits=limits if s.constraints else None, **guards)
 
 
-def polished(model, front: dict, problem: SurrogateProblem, X_train: np.ndarray | None = None) -> dict:
+def polished(model, front: Front, problem: SurrogateProblem, X_train: np.ndarray | None = None) -> Front:
     """The front refined along each point's direction on ``model`` within ``problem``'s constraints,
     no point moving farther from the simulated designs ``X_train`` than it started."""
-    if not len(front["X"]):
+    if not len(front.X):
         return front
-    X, F, n = polish_front(
-        model.predict, front["X"], front["F"], problem.space, feasible=problem.feasible, data=X_train
-    )
+    X, F, n = polish_front(model.predict, front.X, front.F, problem.space, feasible=problem.feasible, data=X_train)
     _, std = model.predict(X)
-    return {**front, "X": X, "F": F, "std": std, "n_polished": n}
+    return front.replace(X=X, F=F, std=std, n_polished=n)
 
 
 def optimistic_pool(model, space, limits, s: LoopSettings, cycle: int, X_train=None, Y_train=None) -> dict:
     """NSGA-III on mean − β·std: designs the surrogate is unsure of and might be better than its
     front (exploration where the data is thin). pool_X, pool_F (mean), pool_lcb."""
     pool = optimise_on(Optimistic(model, s.infill_beta), space, limits, s, cycle + POOL_CYCLE_OFFSET, X_train, Y_train)
-    mean = model.predict(pool["X"])[0] if len(pool["X"]) else pool["F"]
-    return {"pool_X": pool["X"], "pool_F": mean, "pool_lcb": pool["F"]}
+    mean = model.predict(pool.X)[0] if len(pool.X) else pool.F
+    return {"pool_X": pool.X, "pool_F": mean, "pool_lcb": pool.F}
 
 
 def run_loop(
@@ -186,19 +184,19 @@ def run_loop(
             log(f"cycle {c}: NSGA-III on the surrogate ({s.population} x {s.generations})")
             front = optimise_on(model, space, limits, s, c, X_train=X, Y_train=Y)
             if s.infill_strategy == "optimistic":
-                front.update(optimistic_pool(model, space, limits, s, c, X_train=X, Y_train=Y))
-            hv = hypervolume(front["F"], limits)
+                front = front.replace(**optimistic_pool(model, space, limits, s, c, X_train=X, Y_train=Y))
+            hv = hypervolume(front.F, limits)
             recorder.save_cycle(
-                c, front_path=recorder.save_front(c, front), n_front=len(front["F"]), hypervolume=hv, stage="optimised"
+                c, front_path=recorder.save_front(c, front), n_front=len(front.F), hypervolume=hv, stage="optimised"
             )
         k = min(s.infill_k, s.max_simulations - recorder.n_simulations())
         idx = select(
-            front["F"],
+            front.F,
             k,
             s.infill_strategy,
             seed=s.seed + 104729 * c,
-            std=front.get("std"),
-            pool_lcb=front.get("pool_lcb"),
+            std=front.std,
+            pool_lcb=front.pool_lcb,
         )
         Xc, Fc = candidates(front)
         log(f"cycle {c}: re-simulating {len(idx)} of {len(Fc)} candidate solutions")
@@ -241,7 +239,7 @@ def run_loop(
     return {"converged": converged, "final_cycle": final, "reason": reason}
 
 
-def decision_front(model, front: dict, space, limits, s: LoopSettings, X_train=None, Y_train=None) -> dict:
+def decision_front(model, front: Front, space, limits, s: LoopSettings, X_train=None, Y_train=None) -> Front:
     """The front the design is chosen from: the final cycle's, polished on its surrogate when
     ``s.polish == "final"`` (within the same guards as NSGA-III)."""
     if s.polish != "final":
@@ -249,7 +247,7 @@ def decision_front(model, front: dict, space, limits, s: LoopSettings, X_train=N
     return polished(model, front, surrogate_problem(model, space, limits, s, X_train, Y_train), X_train)
 
 
-def decide(front: dict, limits: np.ndarray, s: LoopSettings, evaluate, data=None) -> dict:
+def decide(front: Front, limits: np.ndarray, s: LoopSettings, evaluate, data=None) -> dict:
     """Choose the design from ``front`` by the configured preference and simulate it.
 
     The ``s.decision_confirm`` best rows by predicted metrics are simulated (``evaluate(X) -> (c, m)``,
@@ -265,24 +263,24 @@ def decide(front: dict, limits: np.ndarray, s: LoopSettings, evaluate, data=None
     (NaN where the simulation failed), "score" (the chosen design's simulated score, NaN if failed)}.
     """
     w = np.asarray(s.decision_weights)
-    idx = shortlist(front["F"], limits, s.decision_method, w, s.decision_confirm)
-    Y = np.asarray(evaluate(front["X"][idx]), float).reshape(len(idx), -1)
-    score_sim = scores(Y, limits, s.decision_method, w, front["F"])
+    idx = shortlist(front.F, limits, s.decision_method, w, s.decision_confirm)
+    Y = np.asarray(evaluate(front.X[idx]), float).reshape(len(idx), -1)
+    score_sim = scores(Y, limits, s.decision_method, w, front.F)
     j = best_finite(score_sim)
     j = 0 if j is None else j
     out = {
         "index": int(idx[j]),
         "data_index": None,
-        "x": front["X"][idx[j]],
+        "x": front.X[idx[j]],
         "shortlist": idx,
         "simulated": Y,
         "pick": j,
-        "score_predicted": scores(front["F"][idx], limits, s.decision_method, w, front["F"]),
+        "score_predicted": scores(front.F[idx], limits, s.decision_method, w, front.F),
         "score_simulated": score_sim,
         "score": float(score_sim[j]),
     }
     if s.decision_include_simulated and data is not None and len(data[0]):
-        score_data = scores(np.asarray(data[1], float), limits, s.decision_method, w, front["F"])
+        score_data = scores(np.asarray(data[1], float), limits, s.decision_method, w, front.F)
         i = best_finite(score_data)
         if i is not None and not score_data[i] >= out["score"]:  # strictly better, or the shortlist failed (NaN)
             out.update(index=None, data_index=i, x=np.asarray(data[0], float)[i], score=float(score_data[i]))

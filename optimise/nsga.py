@@ -8,13 +8,15 @@ from pymoo.optimize import minimize
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 from pymoo.util.ref_dirs import get_reference_directions
 
+from .front import Front
+
 
 def reference_directions(n_obj: int, partitions: int) -> np.ndarray:
     """Das–Dennis directions: C(n_obj + p − 1, p) points (210 for 5 objectives, p = 6)."""
     return get_reference_directions("das-dennis", n_obj, n_partitions=partitions)
 
 
-def run_nsga3(problem, *, population: int, generations: int, partitions: int, seed: int) -> dict:
+def run_nsga3(problem, *, population: int, generations: int, partitions: int, seed: int) -> Front:
     """Optimise ``problem``; returns the non-dominated X (n, d) and F (n, m)."""
     ref = reference_directions(problem.n_obj, partitions)
     algo = NSGA3(ref_dirs=ref, pop_size=max(population, len(ref)))
@@ -28,4 +30,4 @@ def run_nsga3(problem, *, population: int, generations: int, partitions: int, se
         _, keep = np.unique(np.round(X, 12), axis=0, return_index=True)
         keep = np.sort(keep)
         X, F = X[keep], F[keep]
-    return {"X": X, "F": F, "n_ref_dirs": len(ref)}
+    return Front(X=X, F=F, n_ref_dirs=len(ref))

@@ -381,25 +381,25 @@ def _pareto_front(r: _Ctx) -> object:
         if chosen and chosen.n_polished is not None:
             doc.para(
                 f"The final front was polished on the surrogate (optimiser.polish: final): "
-                f"{chosen.n_polished} of {len(front['X'])} NSGA-III points moved along their own "
+                f"{chosen.n_polished} of {len(front)} NSGA-III points moved along their own "
                 "directions, each only where every predicted metric improved and no farther from the simulated "
                 "designs than it started; the design was chosen from it."
             )
         doc.figure(
-            figures.pareto_metrics(front["F"], limits, bvec, cvec),
+            figures.pareto_metrics(front.F, limits, bvec, cvec),
             "pareto_front",
             "Pareto front in parallel coordinates, each metric divided by its limit",
         )
         xb = sp.benchmark()
         xc = sp.vector(chosen.design, check_bounds=False) if chosen else None
         doc.figure(
-            figures.pareto_variables(front["X"], sp.names, [v.unit for v in sp.variables], sp.lower, sp.upper, xb, xc),
+            figures.pareto_variables(front.X, sp.names, [v.unit for v in sp.variables], sp.lower, sp.upper, xb, xc),
             "pareto_variables",
             "Design variables of the front against their bounds",
         )
         np.savetxt(
             out / "pareto_front.csv",
-            np.hstack([front["X"], front["F"]]),
+            np.hstack([front.X, front.F]),
             delimiter=",",
             header=",".join(sp.names + list(METRIC_KEYS)),
             comments="",

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from optimise.choice import Decision
+from optimise.front import Front
 from optimise.loop import LoopSettings, decide, decision_front, run_loop
 from sampling.cases import cases_hash, simulate_worst_case
 from sampling.designspace import DesignSpace
@@ -283,23 +284,14 @@ class StoreRecorder:
         return save_front_file(self.study.store.subdir("fronts") / f"front_cycle{cycle:03d}.npz", front, self.study)
 
 
-POOL_KEYS = ("pool_X", "pool_F", "pool_lcb")  # the optimistic infill's candidates, stored with the front
+def save_front_file(path: Path, front: Front, study: Study) -> str:
+    """Write a front to ``path``; its path relative to the run directory."""
+    return str(front.save(path).relative_to(study.store.root))
 
 
-def save_front_file(path: Path, front: dict, study: Study) -> str:
-    """Write a front (X, F, std and any pool) to ``path``; its path relative to the run directory."""
-    std = front.get("std")
-    pool = {k: front[k] for k in POOL_KEYS if front.get(k) is not None}
-    np.savez(path, X=front["X"], F=front["F"], std=np.zeros(0) if std is None else std, **pool)
-    return str(path.relative_to(study.store.root))
-
-
-def load_front_file(path: Path) -> dict:
-    """A cycle's front (X, F, std) and, for optimistic infill, its pool."""
-    data = np.load(path)
-    front = {"X": data["X"], "F": data["F"], "std": data["std"] if data["std"].size else None}
-    front.update({k: data[k] for k in POOL_KEYS if k in data.files})
-    return front
+def load_front_file(path: Path) -> Front:
+    """A stored front (:meth:`optimise.front.Front.load`)."""
+    return Front.load(path)
 
 
 def loop_settings(study: Study) -> LoopSettings:
@@ -357,7 +349,7 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
         final_rec = rec.get_cycle(final) or {}
         front_path = final_rec.get("front_path")
         done = successful_rows(study)  # every simulation the loop has made, in order
-        if front is not None and len(front["F"]) and s.polish == "final":
+        if front is not None and len(front) and s.polish == "final":
             # the guards (distance to data, trust region, output floor) see what the final surrogate
             # was trained on, as NSGA-III did in that cycle, not the cycle's own re-simulations
             X, Y = training_data(study, done)
@@ -365,11 +357,11 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
             X, Y = X[:n_train], Y[:n_train]
             model = rec.load_surrogate(final)
             front = decision_front(model, front, study.space, study.limits, s, X, Y)
-            log(f"polished the final front: {front['n_polished']} of {len(front['F'])} points moved")
+            log(f"polished the final front: {front.n_polished} of {len(front)} points moved")
             front_path = save_front_file(
                 study.store.subdir("fronts") / f"front_cycle{final:03d}_polished.npz", front, study
             )
-        if front is not None and len(front["F"]):
+        if front is not None and len(front):
             origin = "chosen" if s.decision_confirm == 1 else "candidate"
             rows = []
 

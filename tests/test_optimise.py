@@ -3,6 +3,7 @@ import pytest
 
 from optimise.criterion import accuracy_criterion
 from optimise.decision import choose, hypervolume
+from optimise.front import Front
 from optimise.infill import select
 from optimise.loop import LoopSettings, run_loop
 from optimise.testproblems import ShiftedProblem
@@ -63,7 +64,7 @@ def test_decision_confirmed_on_simulations_picks_the_best_simulated_design():
 
     limits = np.ones(2)
     F = np.array([[0.50, 0.50], [0.52, 0.40], [0.45, 0.55], [0.9, 0.1], [0.6, 0.6]])  # worst ratios .5 .52 .55 .9 .6
-    front = {"X": np.arange(10.0).reshape(5, 2), "F": F}
+    front = Front(X=np.arange(10.0).reshape(5, 2), F=F)
     truth = {0: [0.70, 0.5], 1: [np.nan, np.nan], 2: [0.56, 0.3], 4: [0.58, 0.1]}  # row 1 fails
     evaluate = lambda X: np.array([truth.get(int(x[0]) // 2, [1.0, 1.0]) for x in X])  # noqa: E731
     base = dict(
@@ -255,10 +256,10 @@ def test_trust_region_keeps_the_front_near_the_simulated_designs():
     s = replace(s, trust_radius_factor=1.0, population=40, generations=30)
     front = optimise_on(model, prob.space, np.full(5, 3.0), s, 0, X_train=X)
     r = trust_radius(X, prob.space, 1.0)
-    d = np.sqrt(((front["X"][:, None, :] - X[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
-    assert len(front["X"]) > 0 and np.all(d <= r + 1e-9)
+    d = np.sqrt(((front.X[:, None, :] - X[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
+    assert len(front.X) > 0 and np.all(d <= r + 1e-9)
     free = optimise_on(model, prob.space, np.full(5, 3.0), replace(s, trust_radius_factor=None), 0)
-    assert np.sqrt(((free["X"][:, None, :] - X[None, :, :]) ** 2).sum(axis=2)).min(axis=1).max() > r
+    assert np.sqrt(((free.X[:, None, :] - X[None, :, :]) ** 2).sum(axis=2)).min(axis=1).max() > r
 
 
 def test_output_floor_keeps_predictions_within_reach_of_the_simulations():
@@ -273,11 +274,11 @@ def test_output_floor_keeps_predictions_within_reach_of_the_simulations():
     s = replace(s, population=40, generations=30)
     free = optimise_on(model, prob.space, np.full(5, 3.0), s, 0)
     floor = Y.min(axis=0) - 0.05 * np.ptp(Y, axis=0)
-    assert (free["F"] < floor - 1e-9).any()  # unguarded, NSGA-III finds predictions beyond any data
+    assert (free.F < floor - 1e-9).any()  # unguarded, NSGA-III finds predictions beyond any data
     guarded = optimise_on(
         model, prob.space, np.full(5, 3.0), replace(s, output_floor_margin=0.05), 0, X_train=X, Y_train=Y
     )
-    assert len(guarded["F"]) > 0 and np.all(guarded["F"] >= floor - 1e-9)
+    assert len(guarded.F) > 0 and np.all(guarded.F >= floor - 1e-9)
 
 
 @pytest.mark.slow
@@ -344,16 +345,16 @@ def test_optimistic_infill_takes_half_from_the_lower_confidence_bound_pool():
     s = replace(s, infill_strategy="optimistic", infill_k=6, population=40, generations=30)
     _loop(prob, rec, evaluator, s, make_ens)
     front, c = rec.fronts[0], rec.cycles[0]
-    n_pool = len(front["pool_X"])
+    n_pool = len(front.pool_X)
     idx = np.array(c["infill_index"])
     assert n_pool > 0 and (idx < n_pool).sum() == 3 and (idx >= n_pool).sum() == 3
     model = rec.models[0]
-    mean, std = model.predict(front["pool_X"])
-    np.testing.assert_allclose(front["pool_F"], mean)
-    np.testing.assert_allclose(front["pool_lcb"], mean - 2.0 * std)
+    mean, std = model.predict(front.pool_X)
+    np.testing.assert_allclose(front.pool_F, mean)
+    np.testing.assert_allclose(front.pool_lcb, mean - 2.0 * std)
     # the pool looks where the ensemble is less sure than on its own front
     rel = lambda sd, m: np.median((sd / m).sum(axis=1))  # noqa: E731
-    assert rel(std, mean) > rel(front["std"], front["F"])
+    assert rel(std, mean) > rel(front.std, front.F)
     # the re-simulated designs are the candidates picked, in the training data now
     from optimise.infill import candidates
 
@@ -378,11 +379,11 @@ def test_final_polish_improves_predictions_within_the_trust_region():
     limits = np.full(5, 3.0)
     front = optimise_on(model, prob.space, limits, s, 0, X_train=X, Y_train=Y)
     out = decision_front(model, front, prob.space, limits, s, X, Y)
-    assert out["n_polished"] > 0
-    assert np.all(out["F"] <= front["F"] + 1e-12)  # no predicted metric got worse
-    np.testing.assert_allclose(out["F"], model.predict(out["X"])[0])
+    assert out.n_polished > 0
+    assert np.all(out.F <= front.F + 1e-12)  # no predicted metric got worse
+    np.testing.assert_allclose(out.F, model.predict(out.X)[0])
     r = trust_radius(X, prob.space, 1.0)
-    d = np.sqrt(((out["X"][:, None, :] - X[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
+    d = np.sqrt(((out.X[:, None, :] - X[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
     assert np.all(d <= r + 1e-9)
     assert decision_front(model, front, prob.space, limits, replace(s, polish="off"), X, Y) is front
 

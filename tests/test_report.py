@@ -165,10 +165,10 @@ def test_optimistic_pool_is_stored_and_its_picks_are_simulated(report):
     assert chosen["front_path"].endswith("_polished.npz") and (st.root / chosen["front_path"]).exists()
     assert "optimiser.polish: final" in report.read_text()
     polished = load_front_file(st.root / chosen["front_path"])
-    moved = int((~np.all(np.isclose(polished["X"], front["X"]), axis=1)).sum())
-    assert f"{moved} of {len(front['X'])} NSGA-III points moved" in report.read_text()
-    assert len(front["pool_X"]) > 0 and len(c["infill_ids"]) == 3
-    assert sum(i < len(front["pool_X"]) for i in c["infill_ids"]) == 1  # ⌊3/2⌋ from the pool
+    moved = int((~np.all(np.isclose(polished.X, front.X), axis=1)).sum())
+    assert f"{moved} of {len(front.X)} NSGA-III points moved" in report.read_text()
+    assert len(front.pool_X) > 0 and len(c["infill_ids"]) == 3
+    assert sum(i < len(front.pool_X) for i in c["infill_ids"]) == 1  # ⌊3/2⌋ from the pool
     assert len(infill) == 3
     simulated = np.array([list(r["design"].values()) for r in infill])  # stored in the design space's order
     for i in c["infill_ids"]:
@@ -200,10 +200,10 @@ def test_final_polish_is_guarded_by_the_final_surrogates_training_data(report):
         again = decision_front(rec.load_surrogate(0), raw, study.space, study.limits, loop_settings(study), X, Y)
     finally:
         study.store.close()
-    assert np.array_equal(again["X"], polished["X"]) and np.array_equal(again["F"], polished["F"])
-    moved = ~np.all(np.isclose(polished["X"], raw["X"]), axis=1)
-    d0 = nearest_distance(raw["X"], X, study.space)
-    d1 = nearest_distance(polished["X"], X, study.space)
+    assert np.array_equal(again.X, polished.X) and np.array_equal(again.F, polished.F)
+    moved = ~np.all(np.isclose(polished.X, raw.X), axis=1)
+    d0 = nearest_distance(raw.X, X, study.space)
+    d1 = nearest_distance(polished.X, X, study.space)
     assert np.all(d1[moved] <= d0[moved] + 1e-12)
 
 
