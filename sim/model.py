@@ -4,10 +4,12 @@
 bogie frames, four wheelsets; 6-DOF rigid, Tait–Bryan Rxyz nodes; sim/parts/bodies.py), its
 primary and secondary suspension (sim/parts/suspension.py), the wheel–rail contact of every
 wheelset in one element (sim/parts/contact.py, the law in sim/contact/law.py), the track frames
-of a curve (sim/parts/frames.py), the wind load on the car body (sim/wind.py), traction or
-braking with the train's reference motion (sim/motion.py) and the rules that end a run early
-(sim/parts/monitor.py). A pre-step function feeds the rails' irregularity and the curve's
-geometry in and applies the loads.
+of a curve (sim/parts/frames.py), the wind loads on the car bodies (sim/parts/windloads.py, their
+values from sim/wind.py), the driveline of traction, braking or the speed hold with the train's
+reference motion (sim/parts/driveline.py, sim/motion.py), the connections between the cars of a
+train (sim/parts/couplings.py) and the rules that end a run early (sim/parts/monitor.py). A
+pre-step function feeds the rails' irregularity and the curve's geometry in, steps the driveline
+and the wind loads, and asks the stop rules.
 
 Frame: x forward, y left, z up, origin at rail top on the track centre line below the car
 body centre. Wheelsets are numbered from the front (0..3); wheels L then R.
@@ -20,24 +22,24 @@ from pathlib import Path
 
 import exudyn as exu
 import numpy as np
-from exudyn.itemInterface import LoadForceVector, LoadTorqueVector, MarkerBodyRigid, ObjectGround, SensorNode
+from exudyn.itemInterface import ObjectGround, SensorNode
 
 from .contact.geometry import ContactTable, tabulate
 from .contact.hertz import hertz_contact, kalker_coefficients
 from .contact.law import ContactConstants
 from .contact.profiles import load_profile
-from .motion import Motion, effective_mass, reference_motion, tread_forces
+from .motion import Motion, reference_motion
 from .params import Scenario
 from .parts.bodies import add_car, static_wheel_load
-from .parts.contact import RailInputs, add_contact, add_linear_contact, add_spin, lock_pitch
+from .parts.contact import RailInputs, add_contact, add_linear_contact, lock_pitch
 from .parts.couplings import add_coupling
+from .parts.driveline import Driveline
 from .parts.frames import TrackFrames
 from .parts.links import Links
 from .parts.monitor import StopRules
 from .parts.suspension import add_primary, add_secondary
+from .parts.windloads import WindLoads
 from .track import Irregularity, Layout, layout_geometry, realise
-from .units import GRAVITY
-from .wind import loads_at
 
 
 @dataclass
@@ -153,34 +155,12 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
     lock_pitch(mbs, ws_nodes)
     rails = RailInputs.zeros(len(ws_nodes), sc.speed)
     motion = reference_motion(sc)
-    drive = sc.drive is not None
-    if drive and floor:
-        raise ValueError("the benchmark floor has no drive: build it without scenario.drive")
-    spin_free = not floor and (drive or sc.solver.wheelset_spin == "free")  # the floor: no user functions
-    spin_nodes, spin_loads, bogie_torques = [], [], []
-    f_tread = tread_forces(sc)  # [N] per wheelset, times the drive factor
-    hold = spin_free and not drive  # free spins at constant speed: the traction holds the speed
-    if spin_free:  # each wheelset on its own spin DOF, driven/braked at the treads; the bogie frames take the reactions
-        spin_nodes, spin_loads = add_spin(mbs, v.wheelset.inertia_yy, len(ws_nodes))
-        for car in cars:
-            for b, _ in car.bogies:
-                mb = mbs.AddMarker(MarkerBodyRigid(bodyNumber=b, localPosition=[0.0, 0.0, 0.0]))
-                bogie_torques.append(mbs.AddLoad(LoadTorqueVector(markerNumber=mb, loadVector=[0.0, 0.0, 0.0])))
+    driveline = Driveline(mbs, sc, cars, len(ws_nodes), motion, floor=floor)
+    spin_nodes = driveline.nodes
     if floor:
         add_linear_contact(mbs, wheelsets, ws_x, r0, table, k, wheel_load, drop)
     else:
         keep += add_contact(mbs, ws_nodes, table, k, drop, rails, spin=spin_nodes)
-
-    # --- wind loads on each car-body centre
-    wind_loads = []
-    for car in cars:
-        mcb = mbs.AddMarker(MarkerBodyRigid(bodyNumber=car.carbody[0], localPosition=[0.0, 0.0, 0.0]))
-        wind_loads.append(
-            (
-                mbs.AddLoad(LoadForceVector(markerNumber=mcb, loadVector=[0.0, 0.0, 0.0])),
-                mbs.AddLoad(LoadTorqueVector(markerNumber=mcb, loadVector=[0.0, 0.0, 0.0])),
-            )
-        )
 
     # --- track irregularity and layout along the route
     route_x0 = ws_x - ws_x.min()
@@ -204,6 +184,8 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
             if gust.start_position is None
             else motion.time_at(gust.start_position + route_x0.max() - cb_route0, sc.solver.end_time)
         )
+    wind = WindLoads(mbs, cars, car_winds, gust_starts, cg_height=v.carbody.cg_height)
+    wind.hold_when_steady(motion.constant, layout.straight)
     frames = [f for car in cars for f in car.frames]
     ws_frames = np.array([car.frame_index("wheelset", i) for car in cars for i in range(4)])
     cb_frames = [car.frame_index("carbody") for car in cars]
@@ -259,22 +241,8 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
     )
     slowest = float(min(motion.speed(0.0), motion.speed(sc.solver.end_time)))
     rules = StopRules(sc, table, drop, len(ws_nodes), car_names=built.car_names, speed=slowest)
-    hc = v.carbody.cg_height
-    inertia_spin = v.wheelset.inertia_yy
-    mass_loads = [f.gravity_load for f in frames]
-    last_accel = [0.0]
     current, start_of_step = exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep
     ws_index: list[np.ndarray] = []
-    n_ws = len(ws_nodes)
-    m_eff = effective_mass(sc)
-    w_hold = 2.0 * np.pi * sc.solver.speed_hold_frequency
-    motored = np.repeat(sc.motored(), 4).astype(float)
-    share = motored / motored.sum() if motored.any() else np.full(motored.size, 1.0 / motored.size)
-
-    # a ramp-and-hold wind's loads stop changing after the ramp, unless they follow the relative
-    # wind (coefficients) of a varying speed or heading
-    steady = [w.history.kind == "ramp" and (w.aero is None or (motion.constant and curve is None)) for w in car_winds]
-    settled = [False] * len(car_winds)
     rails_time = [None]  # the time rails.now was last set for [s]
     no_turn = [0.0] * len(cars)
 
@@ -294,12 +262,9 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
         rails.rate[:] = slopes * speed
         rails.speed[0] = speed
         rails_time[0] = t
-        if drive:
-            drive_loads(mbs, t, f_tread * float(motion.factor(t)))
-        elif hold:  # critically damped on the wheelsets' mean position and velocity in the frame
-            # sum / n: np.mean's arithmetic without its per-call overhead
-            xd = mbs.systemData.GetODE2Coordinates_t(configuration=current)[ws_index[0][:, 0]].sum() / n_ws
-            drive_loads(mbs, t, -m_eff * (2.0 * w_hold * xd + w_hold**2 * (qs[:, 0].sum() / n_ws)) * share)
+        driveline.step(
+            mbs, t, qs, lambda: mbs.systemData.GetODE2Coordinates_t(configuration=current)[ws_index[0][:, 0]]
+        )
         headings = no_turn  # of the track at each car body since the approach [rad]
         if curve is not None:
             rails.curvature[:], headings = curve.update(layout, t)
@@ -307,30 +272,8 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
         if stop is not None:
             built.status["stop"] = stop
             return False
-        for i, ((load_f, load_m), w, heading, g0) in enumerate(
-            zip(wind_loads, car_winds, headings, gust_starts, strict=True)
-        ):
-            if settled[i]:
-                continue
-            f, m = loads_at(w, t, train_speed=speed, heading=heading, cg_height=hc, gust_start=g0)
-            mbs.SetLoadParameter(load_f, "loadVector", f.tolist())
-            mbs.SetLoadParameter(load_m, "loadVector", m.tolist())
-            settled[i] = steady[i] and t > w.ramp_time  # held from here on: no need to set it again
+        wind.step(mbs, t, speed, headings)
         return True
-
-    def drive_loads(mbs, t, tread):
-        # tread torques (``tread`` [N] per wheelset) on the spins, less their share of the frame's
-        # acceleration; the reaction on each bogie frame; the frame's d'Alembert force on every body
-        a = 0.0 if motion.constant else float(motion.acceleration(t))
-        torque = tread * r0
-        for load, tq in zip(spin_loads, torque, strict=True):
-            mbs.SetLoadParameter(load, "load", float(tq - inertia_spin * a / r0))
-        for j, load in enumerate(bogie_torques):
-            mbs.SetLoadParameter(load, "loadVector", [0.0, -float(torque[2 * j] + torque[2 * j + 1]), 0.0])
-        if a != last_accel[0]:
-            for load in mass_loads:
-                mbs.SetLoadParameter(load, "loadVector", [-a, 0.0, -GRAVITY])
-            last_accel[0] = a
 
     mbs.SetPreStepUserFunction(prestep)
     built.keep_alive.append(prestep)
