@@ -39,12 +39,14 @@ def _part(r: SimResult) -> dict:
     return keep
 
 
-def combined_skeleton(results: list[tuple[object, SimResult]], key: str) -> dict:
+def combined_skeleton(results: list[tuple[object, SimResult]], key: str, what) -> dict:
     """The fields of the result several runs [(label, result)] make together, before its metrics:
-    ok, the summed simulated and wall times, and each run's :func:`_part` under ``key``."""
+    the first failure's status, with its reason naming the run (``what(label)``), else ok; the summed
+    simulated and wall times; and each run's :func:`_part` under ``key``."""
+    bad = [(n, r) for n, r in results if not r.ok]
     return {
-        "status": "ok",
-        "reason": None,
+        "status": bad[0][1].status if bad else "ok",
+        "reason": f"{what(bad[0][0])}: {bad[0][1].reason}" if bad else None,
         "metrics": None,
         "max_location": None,
         "simulated_time_s": sum(r.simulated_time_s or 0.0 for _, r in results),
@@ -69,12 +71,7 @@ def worst_per_car(results: list[tuple[object, SimResult]]) -> dict | None:
 
 def combine(results: list[tuple[str, SimResult]]) -> SimResult:
     """One result from per-case results [(name, result)]: worst metrics, first failure."""
-    out = combined_skeleton(results, "cases")
-    bad = [(n, r) for n, r in results if not r.ok]
-    if bad:
-        name, r = bad[0]
-        out["status"] = r.status
-        out["reason"] = f"load case {name!r}: {r.reason}"
+    out = combined_skeleton(results, "cases", lambda name: f"load case {name!r}")
     have = [(n, r) for n, r in results if r.metrics]
     if len(have) == len(results):  # a case without metrics (diverged, error) leaves no worst value
         metrics, where = {}, {}

@@ -103,12 +103,8 @@ def aggregate(results: list[tuple[int, SimResult]], spec: RobustSpec) -> SimResu
     the seed, and no metrics (a missing seed leaves the aggregate unknown). ``max_location`` is the
     worst seed's location of each maximum, with ``realisation`` = that seed; ``realisations`` keeps
     every seed's status and metrics."""
-    out = combined_skeleton(results, "realisations")
-    bad = [(s, r) for s, r in results if not r.ok]
-    if bad:
-        seed, r = bad[0]
-        out["status"] = r.status
-        out["reason"] = f"track realisation (seed {seed}): {r.reason}"
+    out = combined_skeleton(results, "realisations", lambda seed: f"track realisation (seed {seed})")
+    if out["status"] != "ok":
         return SimResult(**out)
     metrics, where = {}, {}
     for key in results[0][1].metrics:
