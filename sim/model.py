@@ -197,26 +197,17 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
 
     # --- sensors (every step; post-processing resamples)
     ot = exu.OutputVariableType
+
+    def node_sensor(node: int, kind) -> int:
+        return mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True, outputVariableType=kind))
+
     sensors: dict[str, list[int]] = {"ws_q": [], "ws_v": []}
-    for node in ws_nodes:
-        sensors["ws_q"].append(
-            mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True, outputVariableType=ot.Coordinates))
-        )
-        sensors["ws_v"].append(
-            mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True, outputVariableType=ot.Coordinates_t))
-        )
-    sensors["spin_v"] = [
-        mbs.AddSensor(SensorNode(nodeNumber=n, storeInternal=True, outputVariableType=ot.Coordinates_t))
-        for n in spin_nodes
-    ]
-    sensors["cb_q"] = [
-        mbs.AddSensor(SensorNode(nodeNumber=car.carbody[1], storeInternal=True, outputVariableType=ot.Coordinates))
-        for car in cars
-    ]
-    sensors["cb_a"] = [
-        mbs.AddSensor(SensorNode(nodeNumber=car.carbody[1], storeInternal=True, outputVariableType=ot.Coordinates_tt))
-        for car in cars
-    ]
+    for node in ws_nodes:  # interleaved, as the sensors were always numbered
+        sensors["ws_q"].append(node_sensor(node, ot.Coordinates))
+        sensors["ws_v"].append(node_sensor(node, ot.Coordinates_t))
+    sensors["spin_v"] = [node_sensor(n, ot.Coordinates_t) for n in spin_nodes]
+    sensors["cb_q"] = [node_sensor(car.carbody[1], ot.Coordinates) for car in cars]
+    sensors["cb_a"] = [node_sensor(car.carbody[1], ot.Coordinates_tt) for car in cars]
 
     built = Built(
         mbs=mbs,
