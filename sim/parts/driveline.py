@@ -46,6 +46,7 @@ class Driveline:
         self.w_hold = 2.0 * np.pi * sc.solver.speed_hold_frequency
         motored = np.repeat(sc.motored(), 4).astype(float)
         self.share = motored / motored.sum() if motored.any() else np.full(motored.size, 1.0 / motored.size)
+        self._share = [float(x) for x in self.share]  # the per-step arithmetic on floats: no small-array overhead
 
     def step(self, mbs, t: float, qs: np.ndarray, x_rate) -> None:
         """Loads for the step ending at ``t``: the drive's tread forces, or the hold's from the
@@ -54,19 +55,22 @@ class Driveline:
             self.apply(mbs, t, self.f_tread * float(self.motion.factor(t)))
         elif self.hold:  # critically damped on the wheelsets' mean position and velocity in the frame
             # sum / n: np.mean's arithmetic without its per-call overhead
-            xd = x_rate().sum() / self.n_ws
+            xd = float(x_rate().sum()) / self.n_ws
             w = self.w_hold
-            self.apply(mbs, t, -self.m_eff * (2.0 * w * xd + w**2 * (qs[:, 0].sum() / self.n_ws)) * self.share)
+            force = -self.m_eff * (2.0 * w * xd + w**2 * (float(qs[:, 0].sum()) / self.n_ws))
+            self.apply(mbs, t, [force * s for s in self._share])
 
-    def apply(self, mbs, t: float, tread: np.ndarray) -> None:
+    def apply(self, mbs, t: float, tread) -> None:
         """Tread torques (``tread`` [N] per wheelset) on the spins, less their share of the frame's
         acceleration; the reaction on each bogie frame; the frame's d'Alembert force on every body."""
         a = 0.0 if self.motion.constant else float(self.motion.acceleration(t))
-        torque = tread * self.r0
+        r0 = self.r0
+        torque = [float(f) * r0 for f in tread]
+        spin_inertia = self.inertia_spin * a / r0
         for load, tq in zip(self.spin_loads, torque, strict=True):
-            mbs.SetLoadParameter(load, "load", float(tq - self.inertia_spin * a / self.r0))
+            mbs.SetLoadParameter(load, "load", tq - spin_inertia)
         for j, load in enumerate(self.bogie_torques):
-            mbs.SetLoadParameter(load, "loadVector", [0.0, -float(torque[2 * j] + torque[2 * j + 1]), 0.0])
+            mbs.SetLoadParameter(load, "loadVector", [0.0, -(torque[2 * j] + torque[2 * j + 1]), 0.0])
         if a != self.last_accel:
             for load in self.mass_loads:
                 mbs.SetLoadParameter(load, "loadVector", [-a, 0.0, -GRAVITY])
