@@ -73,6 +73,16 @@ def main() -> None:
                         "criterion": str(crit),
                         "safe_kmh": res["safe_speed_kmh"],
                         "unsafe_kmh": res["unsafe_speed_kmh"],
+                        # where the criterion's metric peaked in the first failing run (which car, which wheelset)
+                        "unsafe_where": next(
+                            (
+                                e.get("where")
+                                for e in res["evaluations"]
+                                if res["unsafe_speed_kmh"] is not None
+                                and abs(e["speed_kmh"] - res["unsafe_speed_kmh"]) < 1e-6
+                            ),
+                            None,
+                        ),
                         "simulations": len(res["evaluations"]),
                         "wall_s": time.perf_counter() - t0,
                     }

@@ -88,6 +88,7 @@ def bracket_search(
                         "holds": ok,
                         "status": res.status,
                         "reason": res.reason,
+                        "where": ((res.max_location or {}).get(criterion.metric) or {}).get("where"),
                         "wall_time_s": res.wall_time_s,
                     }
                 )

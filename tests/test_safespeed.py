@@ -106,6 +106,8 @@ def test_safe_speed_decreases_as_the_wind_gets_stronger():
     for r in res.values():  # the answer is bracketed by simulations on both sides
         holds = [e["speed_kmh"] for e in r["evaluations"] if e["holds"]]
         assert max(holds) == pytest.approx(r["safe_speed_kmh"])
+        # every run that produced the metric says where it peaked (the binding wheelset or bogie)
+        assert all(e["where"] for e in r["evaluations"] if e["value"] is not None)
 
 
 @pytest.mark.slow
