@@ -433,11 +433,14 @@ def _expand(path: Path, raw: dict, parsed: list) -> tuple[dict, dict]:
 
 
 def _expand_train_cars(train: Any, path: Path) -> None:
-    """Read each car's wind file (a path relative to the train file ``path``) into the train."""
+    """Read each car's wind and vehicle files (paths relative to the train file ``path``) into the train."""
     cars = train.get("cars") if isinstance(train, dict) else None
     for car in cars if isinstance(cars, list) else []:
         if isinstance(car, dict) and isinstance(car.get("wind"), str):
             car["wind"] = _read_yaml((path.parent / car["wind"]).resolve())
+        if isinstance(car, dict) and isinstance(car.get("vehicle"), str):
+            inc = (path.parent / car["vehicle"]).resolve()
+            car["vehicle"] = {**_read_yaml(inc), "base_dir": str(inc.parent)}
 
 
 def _case_overrides(i: int, case: Any) -> tuple[str, list]:

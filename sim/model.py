@@ -55,7 +55,8 @@ class Built:
     layout: Layout
     ws_x: np.ndarray  # nominal longitudinal positions of the wheelsets [m]
     route_x0: np.ndarray  # route position of each wheelset at t = 0 [m]
-    static_wheel_load: float  # [N]
+    static_wheel_load: float  # [N], the scenario vehicle's (the first car's unless it has its own)
+    static_wheel_loads: list[float]  # [N] each car's
     drop: float  # static Hertz approach: bodies start this much below nominal [m]
     ws_nodes: list[int]
     carbody_node: int  # the first car's
@@ -140,10 +141,13 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
     cars, keep = [], []
     x0 = 0.0
     couplings = sc.train.couplings if sc.train is not None else []
-    for i in range(len(car_specs)):
-        car = add_car(mbs, v, drop=drop, x0=x0, frame0=7 * i)
+    # the contact's reference is the scenario vehicle's static approach; a car of its own weight
+    # starts lifted onto its own approach, at rest
+    for i, vi in enumerate(sc.vehicles()):
+        lift = 0.0 if vi is v else drop - static_drop(table, k, static_wheel_load(vi))
+        car = add_car(mbs, vi, drop=drop, x0=x0, frame0=7 * i, lift=lift)
         add_primary(mbs, car, links)
-        keep += add_secondary(mbs, car, links, damper_mass=sc.solver.damper_mass, drop=drop, floor=floor)
+        keep += add_secondary(mbs, car, links, damper_mass=sc.solver.damper_mass, drop=drop, floor=floor, lift=lift)
         if i > 0:
             keep += add_coupling(mbs, couplings[i - 1], cars[-1], car, links)
         cars.append(car)
@@ -184,7 +188,7 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
             if gust.start_position is None
             else motion.time_at(gust.start_position + route_x0.max() - cb_route0, sc.solver.end_time)
         )
-    wind = WindLoads(mbs, cars, car_winds, gust_starts, cg_height=v.carbody.cg_height)
+    wind = WindLoads(mbs, cars, car_winds, gust_starts)
     wind.hold_when_steady(motion.constant, layout.straight)
     frames = [f for car in cars for f in car.frames]
     ws_frames = np.array([car.frame_index("wheelset", i) for car in cars for i in range(4)])
@@ -220,6 +224,7 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
         ws_x=ws_x,
         route_x0=route_x0,
         static_wheel_load=wheel_load,
+        static_wheel_loads=[wheel_load if vi is v else static_wheel_load(vi) for vi in sc.vehicles()],
         drop=drop,
         ws_nodes=ws_nodes,
         carbody_node=cars[0].carbody[1],

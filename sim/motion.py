@@ -85,10 +85,12 @@ def car_mass(v) -> float:
 
 
 def effective_mass(sc) -> float:
-    """Train mass plus the wheelsets' rotary inertia I_yy/r0² [kg]."""
-    v = sc.vehicle
-    n_cars = len(sc.motored())
-    return n_cars * (car_mass(v) + 4 * v.wheelset.inertia_yy / v.geometry.wheel_radius**2)
+    """Train mass plus the wheelsets' rotary inertia I_yy/r0² [kg] (every car its own vehicle)."""
+    vs = sc.vehicles()
+    if all(v is vs[0] for v in vs):  # one vehicle for every car: n times its mass (the arithmetic kept as it was)
+        v = vs[0]
+        return len(vs) * (car_mass(v) + 4 * v.wheelset.inertia_yy / v.geometry.wheel_radius**2)
+    return float(sum(car_mass(v) + 4 * v.wheelset.inertia_yy / v.geometry.wheel_radius**2 for v in vs))
 
 
 def tread_forces(sc) -> np.ndarray:
@@ -112,4 +114,6 @@ def reference_motion(sc) -> Motion:
 
 def theoretical_acceleration(sc) -> float:
     """Net tread force over the train's mass [m/s²], as Jia et al. state it (no rotary inertia)."""
-    return float(tread_forces(sc).sum()) / (len(sc.motored()) * car_mass(sc.vehicle))
+    vs = sc.vehicles()
+    mass = len(vs) * car_mass(vs[0]) if all(v is vs[0] for v in vs) else float(sum(car_mass(v) for v in vs))
+    return float(tread_forces(sc).sum()) / mass

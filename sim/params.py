@@ -486,10 +486,12 @@ class Coupling(Strict):
 
 
 class TrainCar(Strict):
-    """One car of a train: its name (head, middle, tail, …) and its own aerodynamic loads (default:
-    the scenario's wind). Every car has the scenario's vehicle, design applied to all."""
+    """One car of a train: its name (head, middle, tail, …), its own vehicle (default: the
+    scenario's; e.g. a trailer's masses) and aerodynamic loads (default: the scenario's wind). The
+    design applies to every car's vehicle."""
 
     name: str = Field(min_length=1)
+    vehicle: Vehicle | None = None
     wind: Wind | None = None
     motored: bool = Field(True, description="its wheelsets take the traction force of scenario.drive")
 
@@ -546,6 +548,24 @@ class Scenario(Strict):
 
     @model_validator(mode="after")
     def _keeps_rolling(self):
+        for name, v in zip((c.name for c in self.train.cars) if self.train else (), self.vehicles(), strict=False):
+            same = ("geometry", "wheel", "wheelset")  # one contact table, spin inertia and running gear
+            bad = [
+                f
+                for f in same
+                if getattr(v, f).model_dump(exclude={"profile"})
+                != getattr(self.vehicle, f).model_dump(exclude={"profile"})
+            ]  # the profile files compared where they lie
+            if (v.base_dir / v.wheel.profile).resolve() != (
+                self.vehicle.base_dir / self.vehicle.wheel.profile
+            ).resolve():
+                bad.append("wheel profile file")
+            if bad:
+                raise ValueError(
+                    f"train car {name!r}: its vehicle's {' and '.join(bad)} differ from the scenario vehicle's; "
+                    "every car shares the wheelsets, wheel profile and running-gear geometry (give a vehicle that "
+                    "differs in its car body, bogie frames and suspension only)"
+                )
         if self.drive is not None:
             end = reference_motion(self).speed(self.solver.end_time)
             if end < MIN_DRIVE_SPEED:
@@ -560,6 +580,12 @@ class Scenario(Strict):
     def motored(self) -> list[bool]:
         """Whether each car (from the front) takes traction; one car without a train is motored."""
         return [True] if self.train is None else [c.motored for c in self.train.cars]
+
+    def vehicles(self) -> list[Vehicle]:
+        """Every car's vehicle from the front (the scenario's where a car gives none)."""
+        if self.train is None:
+            return [self.vehicle]
+        return [c.vehicle or self.vehicle for c in self.train.cars]
 
     def cars(self) -> list[tuple[str, Wind]]:
         """(name, wind) of every car from the front; one car named 'car' without a train."""
@@ -607,6 +633,12 @@ def apply_scenario_design(sc: Scenario, design_si: dict[str, float]) -> Scenario
     train_part = {k: v for k, v in design_si.items() if k in TRAIN_DESIGN_FIELDS}
     vehicle_part = {k: v for k, v in design_si.items() if k not in TRAIN_DESIGN_FIELDS}
     update: dict = {"vehicle": apply_design(sc.vehicle, vehicle_part)} if vehicle_part else {}
+    train = sc.train
+    if vehicle_part and train is not None and any(c.vehicle is not None for c in train.cars):
+        cars = [c.model_copy(update={"vehicle": apply_design(c.vehicle, vehicle_part)}) if c.vehicle else c
+                for c in train.cars]  # fmt: skip
+        train = train.model_copy(update={"cars": cars})
+        update["train"] = train
     if train_part:
         ivs = [c for c in (sc.train.couplings if sc.train else []) if c.kind == "ivs"]
         if not ivs:
@@ -617,8 +649,8 @@ def apply_scenario_design(sc: Scenario, design_si: dict[str, float]) -> Scenario
                 raise ValueError(f"design variable {name} = {value!r} is not a finite number")
             check_constraints(Coupling, TRAIN_DESIGN_FIELDS[name], float(value))
             sets[TRAIN_DESIGN_FIELDS[name]] = float(value)
-        couplings = [c.model_copy(update=sets) if c.kind == "ivs" else c for c in sc.train.couplings]
-        update["train"] = sc.train.model_copy(update={"couplings": couplings})
+        couplings = [c.model_copy(update=sets) if c.kind == "ivs" else c for c in train.couplings]
+        update["train"] = train.model_copy(update={"couplings": couplings})
     return sc.model_copy(update=update)
 
 

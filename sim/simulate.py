@@ -94,7 +94,7 @@ def _metrics(built, sc: Scenario, forces: dict, t: np.ndarray, q: np.ndarray) ->
             forces["P"][8 * i : 8 * i + 8],
             forces["Q"][8 * i : 8 * i + 8],
             t,
-            static_wheel_load=built.static_wheel_load,
+            static_wheel_load=built.static_wheel_loads[i],
             pp=sc.postprocess,
             output_rate=sc.solver.output_rate,
             speed=_mean_speed(built, t),

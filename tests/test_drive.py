@@ -140,3 +140,18 @@ def test_the_curve_run_time_follows_the_braking_train():
     route = lay.approach + lay.transition_in + lay.circle + 0.5 * lay.transition_out + train_length(sc)
     assert reference_motion(out).distance(out.solver.end_time) == pytest.approx(route, rel=1e-3)
     assert out.solver.end_time > route / (250 / 3.6)
+
+
+def test_a_lighter_trailer_accelerates_the_train_by_its_own_mass(tmp_path):
+    """Head and tail cars motored, the middle one a 15 % lighter trailer of its own vehicle file:
+    the train accelerates at the traction over the train's own effective mass (1 %), which is
+    lighter than three head cars by the trailer's missing mass."""
+    from .test_train import _train_with_own_vehicles
+
+    sets = (_train_with_own_vehicles(tmp_path, 0.85), "scenario.train.cars.1.motored=false", "scenario.wind.scale=0")
+    sc, r = _run(*sets, TRACTION, end="3 s")
+    m_eff = effective_mass(sc)
+    three_heads = 3 * (car_mass(sc.vehicle) + 4 * sc.vehicle.wheelset.inertia_yy / sc.vehicle.geometry.wheel_radius**2)
+    assert three_heads - m_eff == pytest.approx(0.15 * sc.vehicle.carbody.mass, rel=1e-9)
+    a = _slope(r.history["t"], r.history["train_speed"])
+    assert a == pytest.approx(8 * 5.75e3 / m_eff, rel=0.01)

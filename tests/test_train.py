@@ -170,3 +170,64 @@ def test_each_cars_assumed_coefficients_give_its_paper_load_table_at_the_cfd_poi
         f0, m0 = steady_loads(table)
         np.testing.assert_allclose(f, f0, rtol=2e-3, atol=2.0, err_msg=name)
         np.testing.assert_allclose(m, m0, rtol=2e-3, atol=2.0, err_msg=name)
+
+
+def _train_with_own_vehicles(tmp_path, body_factor: float, **vehicle_changes) -> str:
+    """A three-car IVS train file, every car on the scenario's wind, whose middle car has its own
+    vehicle file: the head car's with the car body's mass and inertias times ``body_factor`` (a
+    lighter trailer) and ``vehicle_changes`` ({dotted field: value}); returns the ``--set`` that
+    selects it."""
+    import yaml
+
+    from .conftest import CONFIGS
+
+    v = yaml.safe_load((CONFIGS / "vehicles" / "crh380a_head_car.yaml").read_text())
+    v["wheel"]["profile"] = str((CONFIGS / "vehicles" / v["wheel"]["profile"]).resolve())  # the same file
+    for k in ("mass", "inertia_xx", "inertia_yy", "inertia_zz"):
+        number, unit = str(v["carbody"][k]).split(" ", 1)
+        v["carbody"][k] = f"{float(number) * body_factor:g} {unit}"
+    for path, value in vehicle_changes.items():
+        sec, key = path.split(".")
+        v[sec][key] = value
+    (tmp_path / "trailer.yaml").write_text(yaml.safe_dump(v))
+    train = yaml.safe_load((CONFIGS / "trains" / "crh380a_three_car_ivs.yaml").read_text())
+    for car in train["cars"]:
+        car.pop("wind")
+    train["cars"][1]["vehicle"] = "trailer.yaml"
+    (tmp_path / "train.yaml").write_text(yaml.safe_dump(train))
+    return f"scenario.train={tmp_path / 'train.yaml'}"
+
+
+def test_each_car_may_have_its_own_vehicle_and_stands_on_its_own_weight(tmp_path):
+    """The middle car a lighter vehicle (car body 15 % lighter): at rest without wind every car's
+    eight wheels carry that car's own weight, and its unloading ΔQ/Q0 is read against its own
+    static wheel load: ≈ 0 at rest, not the 15 % a head car's reference would give, nor the 11 %
+    of a car started on the head car's static approach instead of its own."""
+    from sim.motion import car_mass
+
+    sc, r = _run(_train_with_own_vehicles(tmp_path, 0.85), "scenario.wind.scale=0", end="0.5 s")
+    assert sc.vehicles()[1].carbody.mass == pytest.approx(0.85 * sc.vehicle.carbody.mass)
+    P = r.history["P"][:, -20:].mean(axis=1)
+    for i, v in enumerate(sc.vehicles()):
+        assert P[8 * i : 8 * i + 8].sum() == pytest.approx(GRAVITY * car_mass(v), rel=2e-3)
+    assert P[8:16].sum() < 0.95 * P[:8].sum()  # the middle car is lighter
+    assert r.per_car["middle"]["en14067_unloading"] < 0.02
+
+
+def test_a_car_vehicle_with_other_wheelsets_is_refused_naming_the_car(tmp_path):
+    from pipeline.errors import ConfigError
+
+    other = _train_with_own_vehicles(tmp_path, 1.0, **{"geometry.wheel_radius": "0.46 m"})
+    with pytest.raises(ConfigError, match="train car 'middle'.*geometry"):
+        scenario(other)
+
+
+def test_the_design_applies_to_every_cars_own_vehicle(tmp_path):
+    from sim.params import apply_scenario_design
+
+    sc = scenario(_train_with_own_vehicles(tmp_path, 0.85))
+    d = apply_scenario_design(sc, {"c1": 2e4, "k4": 5e6})
+    assert [v.primary.c1 for v in d.vehicles()] == [2e4] * 3 and [v.secondary.k4 for v in d.vehicles()] == [5e6] * 3
+    assert d.vehicles()[1].carbody.mass == sc.vehicles()[1].carbody.mass != sc.vehicle.carbody.mass
+    with pytest.raises(ValueError, match="c1"):
+        apply_scenario_design(sc, {"c1": -1.0})

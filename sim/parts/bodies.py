@@ -50,8 +50,10 @@ class Car:
         return self.frame0 + {"carbody": 0, "bogie": 1 + i, "wheelset": 3 + i}[part]
 
 
-def add_car(mbs, v: Vehicle, *, drop: float, x0: float = 0.0, frame0: int = 0) -> Car:
-    """Add one car's seven rigid bodies to ``mbs`` (gravity on each)."""
+def add_car(mbs, v: Vehicle, *, drop: float, x0: float = 0.0, frame0: int = 0, lift: float = 0.0) -> Car:
+    """Add one car's seven rigid bodies to ``mbs`` (gravity on each). ``lift`` [m]: every body
+    starts this much above its reference (a car lighter than the one whose static approach ``drop``
+    the contact takes as reference starts on its own approach, at rest)."""
     geo = v.geometry
     r0 = geo.wheel_radius
 
@@ -59,6 +61,7 @@ def add_car(mbs, v: Vehicle, *, drop: float, x0: float = 0.0, frame0: int = 0) -
         inertia = RigidBodyInertia(body.mass, np.diag([body.inertia_xx, body.inertia_yy, body.inertia_zz]))
         b = mbs.CreateRigidBody(
             referencePosition=list(pos),
+            **({"initialDisplacement": [0.0, 0.0, lift]} if lift else {}),
             inertia=inertia,
             gravity=[0.0, 0.0, -GRAVITY],
             nodeType=exu.NodeType.RotationRxyz,

@@ -59,14 +59,14 @@ def coupler_force(u, v, stiffness: float, backlash: float, unloading_ratio: floa
 
 def add_coupling(mbs, cp: Coupling, front: Car, rear: Car, links: Links) -> list:
     """Connect ``front`` and ``rear`` car bodies; returns the user functions to keep alive."""
-    hc = front.vehicle.carbody.cg_height
+    hf, hr = front.vehicle.carbody.cg_height, rear.vehicle.carbody.cg_height
     half = cp.centre_distance / 2.0
     i_f, i_r = front.frame_index("carbody"), rear.frame_index("carbody")
     cb_f, cb_r = front.carbody[0], rear.carbody[0]
 
     def connector(dy: float, stiffness, damping, uf=0) -> None:
-        pa = (-half, dy, cp.height - hc)  # on the front car body, behind its centre
-        pb = (half, dy, cp.height - hc)  # on the rear car body, ahead of its centre
+        pa = (-half, dy, cp.height - hf)  # on the front car body, behind its centre
+        pb = (half, dy, cp.height - hr)  # on the rear car body, ahead of its centre
         obj = mbs.AddObject(
             ObjectConnectorCartesianSpringDamper(
                 markerNumbers=[

@@ -72,7 +72,9 @@ def add_primary(mbs, car: Car, links: Links) -> None:
             links.add(obj, "cartesian", car.frame_index("bogie", j), pa, car.frame_index("wheelset", iw), pb, base)
 
 
-def add_secondary(mbs, car: Car, links: Links, *, damper_mass: float, drop: float, floor: bool = False) -> list:
+def add_secondary(
+    mbs, car: Car, links: Links, *, damper_mass: float, drop: float, floor: bool = False, lift: float = 0.0
+) -> list:
     """Per bogie: air springs, traction rod, anti-roll bar, bump stop, lateral and yaw dampers.
     Returns the symbolic user functions, which must be kept alive with the system."""
     v = car.vehicle
@@ -113,7 +115,10 @@ def add_secondary(mbs, car: Car, links: Links, *, damper_mass: float, drop: floa
         """Damper in series with a spring via a small mass; on a curve the geometric offset goes on
         the spring, so the damper strokes at the rate the geometry changes."""
         node = mbs.AddNode(
-            NodePoint(referenceCoordinates=[car.frames[0].x + local_cb[0], local_cb[1], local_cb[2] + hc - drop])
+            NodePoint(
+                referenceCoordinates=[car.frames[0].x + local_cb[0], local_cb[1], local_cb[2] + hc - drop],
+                **({"initialCoordinates": [0.0, 0.0, lift]} if lift else {}),
+            )
         )
         mass = mbs.AddObject(MassPoint(nodeNumber=node, mass=damper_mass))
         mm = _pos_marker(mbs, mass, (0.0, 0.0, 0.0))

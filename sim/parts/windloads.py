@@ -12,7 +12,7 @@ class WindLoads:
     a ramp-and-hold wind's loads are set once after the ramp unless they follow the relative wind
     (coefficients) of a varying speed or heading."""
 
-    def __init__(self, mbs, cars, winds, gust_starts, *, cg_height: float):
+    def __init__(self, mbs, cars, winds, gust_starts):
         self.loads = []
         for car in cars:
             mcb = mbs.AddMarker(MarkerBodyRigid(bodyNumber=car.carbody[0], localPosition=[0.0, 0.0, 0.0]))
@@ -22,7 +22,8 @@ class WindLoads:
                     mbs.AddLoad(LoadTorqueVector(markerNumber=mcb, loadVector=[0.0, 0.0, 0.0])),
                 )
             )
-        self.winds, self.gust_starts, self.cg_height = list(winds), list(gust_starts), cg_height
+        self.winds, self.gust_starts = list(winds), list(gust_starts)
+        self.cg_heights = [car.vehicle.carbody.cg_height for car in cars]  # each car's own
         self.steady = [False] * len(self.winds)
         self.settled = [False] * len(self.winds)
 
@@ -32,12 +33,12 @@ class WindLoads:
         self.steady = [w.history.kind == "ramp" and (w.aero is None or fixed) for w in self.winds]
 
     def step(self, mbs, t: float, speed: float, headings) -> None:
-        for i, ((load_f, load_m), w, heading, g0) in enumerate(
-            zip(self.loads, self.winds, headings, self.gust_starts, strict=True)
+        for i, ((load_f, load_m), w, heading, g0, hc) in enumerate(
+            zip(self.loads, self.winds, headings, self.gust_starts, self.cg_heights, strict=True)
         ):
             if self.settled[i]:
                 continue
-            f, m = loads_at(w, t, train_speed=speed, heading=heading, cg_height=self.cg_height, gust_start=g0)
+            f, m = loads_at(w, t, train_speed=speed, heading=heading, cg_height=hc, gust_start=g0)
             mbs.SetLoadParameter(load_f, "loadVector", f.tolist())
             mbs.SetLoadParameter(load_m, "loadVector", m.tolist())
             self.settled[i] = self.steady[i] and t > w.ramp_time  # held from here on: no need to set it again
