@@ -547,8 +547,11 @@ class Scenario(Strict):
     drive: Drive | None = Field(None, description="traction or braking; default: constant speed")
 
     @model_validator(mode="after")
-    def _keeps_rolling(self):
-        for name, v in zip((c.name for c in self.train.cars) if self.train else (), self.vehicles(), strict=False):
+    def _cars_share_running_gear(self):
+        for car in self.train.cars if self.train is not None else ():
+            v = car.vehicle
+            if v is None:
+                continue
             same = ("geometry", "wheel", "wheelset")  # one contact table, spin inertia and running gear
             bad = [
                 f
@@ -562,10 +565,14 @@ class Scenario(Strict):
                 bad.append("wheel profile file")
             if bad:
                 raise ValueError(
-                    f"train car {name!r}: its vehicle's {' and '.join(bad)} differ from the scenario vehicle's; "
+                    f"train car {car.name!r}: its vehicle's {' and '.join(bad)} differ from the scenario vehicle's; "
                     "every car shares the wheelsets, wheel profile and running-gear geometry (give a vehicle that "
                     "differs in its car body, bogie frames and suspension only)"
                 )
+        return self
+
+    @model_validator(mode="after")
+    def _keeps_rolling(self):
         if self.drive is not None:
             end = reference_motion(self).speed(self.solver.end_time)
             if end < MIN_DRIVE_SPEED:
