@@ -143,8 +143,9 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
     couplings = sc.train.couplings if sc.train is not None else []
     # the contact's reference is the scenario vehicle's static approach; a car of its own weight
     # starts lifted onto its own approach, at rest
-    for i, vi in enumerate(sc.vehicles()):
-        lift = 0.0 if vi is v else drop - static_drop(table, k, static_wheel_load(vi))
+    car_loads = [wheel_load if vi is v else static_wheel_load(vi) for vi in sc.vehicles()]  # [N] per car
+    for i, (vi, load_i) in enumerate(zip(sc.vehicles(), car_loads, strict=True)):
+        lift = 0.0 if vi is v else drop - static_drop(table, k, load_i)
         car = add_car(mbs, vi, drop=drop, x0=x0, frame0=7 * i, lift=lift)
         add_primary(mbs, car, links)
         keep += add_secondary(mbs, car, links, damper_mass=sc.solver.damper_mass, drop=drop, floor=floor, lift=lift)
@@ -224,7 +225,7 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
         ws_x=ws_x,
         route_x0=route_x0,
         static_wheel_load=wheel_load,
-        static_wheel_loads=[wheel_load if vi is v else static_wheel_load(vi) for vi in sc.vehicles()],
+        static_wheel_loads=car_loads,
         drop=drop,
         ws_nodes=ws_nodes,
         carbody_node=cars[0].carbody[1],
