@@ -38,11 +38,12 @@ def measure(config: str, run_dir: str) -> dict:
         "UNION ALL SELECT created_at, finished_at FROM realisations)"
     ).fetchone()
     runs = acc.get("realisation_runs", {})
-    train = [v for k, v in runs.items() if k.startswith("train")]
+    train = [v for k, v in runs.items() if k.startswith(("train", "screen"))]  # a race's cheaper fidelity too
     verify = [v for k, v in runs.items() if k.startswith("verify")]
     out = {
         "designs": sum(v["runs"] for v in acc["designs"].values()),
         "train_runs": sum(v["runs"] for v in train),
+        "screen_runs": sum(v["runs"] for k, v in runs.items() if k.startswith("screen")),
         "verify_runs": sum(v["runs"] for v in verify),
         "simulated_s": sum(v["simulated_s"] for v in train + verify),
         "simulation_wall_s": sum(v["wall_s"] for v in train + verify),
@@ -78,13 +79,14 @@ def main() -> None:
     rows = [(p, measure(*p.split(":", 1))) for p in args.pairs]
     base = rows[args.baseline][1]
     print(
-        "| study | designs | training runs | verification runs | simulation wall [s] (ratio) | elapsed [min] (ratio) "
+        "| study | designs | training runs (screening) | verification runs | simulation wall [s] (ratio) "
+        "| elapsed [min] (ratio) "
         "| improvement shown / worse | worst ratio on unseen seeds (mean ± sd) |"
     )
     print("|---|---|---|---|---|---|---|---|")
     for p, m in rows:
         print(
-            f"| {p.split(':', 1)[1]} | {m['designs']} | {m['train_runs']} | {m['verify_runs']} | "
+            f"| {p.split(':', 1)[1]} | {m['designs']} | {m['train_runs']} ({m['screen_runs']}) | {m['verify_runs']} | "
             f"{m['simulation_wall_s']:.0f} ({m['simulation_wall_s'] / base['simulation_wall_s']:.2f}) | "
             f"{m['elapsed_s'] / 60:.1f} ({m['elapsed_s'] / base['elapsed_s']:.2f}) | "
             f"{m.get('shown', '—')} / {m.get('worse', '—')} | "

@@ -28,9 +28,20 @@ from .polish import polish_front
 from .problem import SurrogateProblem
 
 
+@dataclass(frozen=True)
+class Simulated:
+    """Re-simulations raced over the realisations: outputs Y (k, m) (a NaN row where a simulation
+    failed) and which rows stand on every realisation (``full``, (k,) bool); the accuracy criterion
+    is judged on those, a row on fewer realisations carrying their scatter as well as the surrogate's error."""
+
+    Y: np.ndarray
+    full: np.ndarray
+
+
 class Evaluator(Protocol):
-    def __call__(self, X: np.ndarray, *, origin: str, cycle: int | None) -> np.ndarray:
-        """Simulate designs X (k, d); metrics (k, m), a NaN row where a simulation failed."""
+    def __call__(self, X: np.ndarray, *, origin: str, cycle: int | None) -> np.ndarray | Simulated:
+        """Simulate designs X (k, d); metrics (k, m), a NaN row where a simulation failed (or
+        :class:`Simulated`, when raced)."""
 
 
 class Recorder(Protocol):
@@ -245,9 +256,10 @@ def run_loop(
         Xc, Fc = candidates(front)
         log(f"cycle {c}: re-simulating {len(idx)} of {len(Fc)} candidate solutions")
         Ysim = evaluator(Xc[idx], origin="infill", cycle=c)
+        Ysim, full = (Ysim.Y, Ysim.full) if isinstance(Ysim, Simulated) else (Ysim, np.ones(len(Ysim), bool))
         ok = np.all(np.isfinite(Ysim), axis=1)
         P = Fc[idx] if not len(constraints) else model.predict(Xc[idx])[0]  # the objectives as F, then the rest
-        crit = cycle_criterion(P, Ysim, limits, constraints)
+        crit = cycle_criterion(P[full], Ysim[full], limits, constraints)
         converged = bool(ok.any() and crit["criterion_pct"] <= s.criterion_pct)
         if converged and not r2_accepted((recorder.get_cycle(c) or {}).get("quality"), s.min_cv_r2, c, log):
             converged = False

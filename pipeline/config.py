@@ -20,6 +20,7 @@ from optimise.goals import GoalError, parse_constraint
 from sampling.designspace import DesignError, DesignSpace, Variable
 from sampling.plan import EvaluationPlan, PlanError
 from sampling.realisations import RobustSpec
+from sim.errors import InputError
 from sim.metrics import ALL_KEYS, METRIC_KEYS
 from sim.params import (
     DESIGN_FIELDS,
@@ -543,11 +544,18 @@ def load(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> Loade
     except PlanError as exc:
         raise ConfigError(f"{path}: load_cases / robust.track_seeds: {exc}") from None
     _check_constraints(loaded, path)
-    if exp.robust is not None and exp.robust.initial_seeds and exp.surrogate.kind == "gp":
+    rob = exp.robust
+    if rob is not None and (rob.sample_rungs or rob.infill_rungs) and exp.surrogate.kind == "gp":
+        field = "robust.initial_seeds" if rob.initial_seeds else "robust.rungs" if rob.rungs else "robust.infill_rungs"
         raise ConfigError(
-            f"{path}: robust.initial_seeds = {exp.robust.initial_seeds} with surrogate.kind gp: the designs' targets "
-            "then stand on unequal realisations, which only the networks' weighted loss takes (paper_mlp, ensemble)"
+            f"{path}: {field} with surrogate.kind gp: the designs' targets then stand on unequal realisations, "
+            "which only the networks' weighted loss takes (paper_mlp, ensemble)"
         )
+    if rob is not None and rob.screening_fidelity is not None:
+        try:
+            loaded.plan().at(rob.screening_fidelity)
+        except InputError as exc:
+            raise ConfigError(f"{path}: robust.{exc}") from None
     return loaded
 
 

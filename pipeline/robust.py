@@ -15,7 +15,7 @@ import json
 import numpy as np
 
 from sampling.plan import EvaluationPlan
-from sampling.realisations import RobustSpec, paired_difference
+from sampling.realisations import Fidelity, RobustSpec, paired_difference
 from sampling.runner import run_batch
 from sim.metrics import METRIC_KEYS
 from sim.result import SimResult
@@ -73,19 +73,29 @@ def run_realisations(study: Study, plans: dict[int, tuple[list[tuple], list, dic
 
 
 def simulate_robust(
-    study: Study, X: np.ndarray, origin: str, cycle: int | None, executor, progress=None, n_seeds: int | None = None
+    study: Study,
+    X: np.ndarray,
+    origin: str,
+    cycle: int | None,
+    executor,
+    progress=None,
+    n_seeds: int | None = None,
+    fidelity: Fidelity | None = None,
 ) -> list[int]:
     """Plan designs X (k, d) and simulate each on every training seed (or the first ``n_seeds``) ×
-    load case; a design's row gets the aggregate of its per-seed metrics (each worst over the load
-    cases) and the number of realisations it stands on."""
+    load case, at the study's fidelity or a cheaper one (its runs' role 'screen'); a design's row gets
+    the aggregate of its per-seed metrics (each worst over the load cases), the number of
+    realisations it stands on and its fidelity."""
     spec, space, store = study.robust, study.space, study.store
-    ep = study.plan if n_seeds is None else study.plan.first(n_seeds)
+    ep = (study.plan if n_seeds is None else study.plan.first(n_seeds)).at(fidelity)
+    role = "train" if fidelity is None else "screen"
     plan, runs = [], []
     for x in np.atleast_2d(X):
         space.check(x)
-        runs.append(_runs(ep, space.to_si(x), space.as_dict(x), "train"))
+        runs.append(_runs(ep, space.to_si(x), space.as_dict(x), role))
         plan.append((robust_hash(spec, runs[-1][0]), space.as_dict(x)))
-    ids = store.plan(plan, origin, cycle, n_realisations=len(ep.seeds))
+    label = None if fidelity is None else fidelity.label
+    ids = store.plan(plan, origin, cycle, n_realisations=len(ep.seeds), fidelity=label)
     todo = {r["id"] for r in store.pending(ids)}
     if progress:
         progress.start(len(ids), already=len(ids) - len(todo))

@@ -16,10 +16,11 @@ import numpy as np
 from optimise.choice import Decision
 from optimise.front import Front
 from optimise.goals import Bounded
-from optimise.loop import LoopSettings, decide, decision_front, run_loop
+from optimise.loop import LoopSettings, Simulated, decide, decision_front, run_loop
 from sampling.executors import DaskExecutor, LocalPool
 from sampling.lhs import latin_hypercube, quality
 from sampling.plan import simulate_worst_case
+from sampling.realisations import Fidelity
 from sampling.runner import run_batch
 from sim.metrics import METRIC_KEYS
 from surrogate import model as surrogates
@@ -77,12 +78,20 @@ def executor_for(s, workers: int | None = None, scheduler: str | None = None):
 
 
 def simulate_designs(
-    study: Study, X: np.ndarray, origin: str, cycle: int | None, executor, progress=None, n_seeds: int | None = None
+    study: Study,
+    X: np.ndarray,
+    origin: str,
+    cycle: int | None,
+    executor,
+    progress=None,
+    n_seeds: int | None = None,
+    fidelity: Fidelity | None = None,
 ) -> list[int]:
     """Plan designs X (k, d) in the store and simulate those not already done (with a ``robust``
-    section: each on every training seed, or on the first ``n_seeds``, aggregated; pipeline/robust.py)."""
+    section: each on every training seed, or on the first ``n_seeds``, at the study's fidelity or a
+    cheaper one, aggregated; pipeline/robust.py)."""
     if study.robust is not None:
-        return simulate_robust(study, X, origin, cycle, executor, progress, n_seeds=n_seeds)
+        return simulate_robust(study, X, origin, cycle, executor, progress, n_seeds=n_seeds, fidelity=fidelity)
     ep = study.plan
     space = study.space
     plan = []
@@ -126,17 +135,12 @@ def stage_sample(study: Study, executor, n: int | None = None, progress=None) ->
     study.store.set_meta("cases", case_fidelities(study))
     simulate_designs(study, study.space.benchmark()[None, :], "benchmark", None, executor)
     study.bounded()  # the constraints need the benchmark's metrics: refused here, before the sample's work
-    rob = study.robust
-    halving = {}
-    if rob is not None and rob.initial_seeds:
-        first = simulate_designs(study, X, "lhs", None, executor, progress=progress, n_seeds=rob.initial_seeds)
-        keep = promoted(study, study.store.by_ids(first), rob.keep_fraction)
-        halving = {"initial_seeds": rob.initial_seeds, "designs": len(first), "promoted": len(keep)}
-        X = X[keep]
-    ids = simulate_designs(study, X, "lhs", None, executor, progress=progress)
-    if halving:
-        ids = first  # every sample design, each on the realisations it received
-        study.store.set_meta("halving", halving)
+    rungs = study.robust.sample_rungs if study.robust is not None else None
+    if rungs:
+        ids, _, record = race(study, X, "lhs", None, executor, rungs, progress=progress)
+        study.store.set_meta("halving", record)
+    else:
+        ids = simulate_designs(study, X, "lhs", None, executor, progress=progress)
     rows = study.store.by_ids(ids)
     before = json.loads(study.store.get_meta("sample_wall_s") or "0")  # a resumed stage adds its own time
     study.store.set_meta("sample_wall_s", before + time.perf_counter() - t0)
@@ -164,12 +168,44 @@ def case_fidelities(study: Study) -> dict:
     }
 
 
+def race(
+    study: Study, X: np.ndarray, origin: str, cycle: int | None, executor, rungs: tuple[int, ...], progress=None
+) -> tuple[list[int], np.ndarray, dict]:
+    """Successive halving over the training realisations (Jamieson & Talwalkar, "Non-stochastic best
+    arm identification and hyperparameter optimization", AISTATS 2016), the realisations as the
+    resource: every design X (k, d) on the first ``rungs[0]`` realisations, then at each further rung
+    the best ``keep_fraction`` of the rung before (:func:`promoted`) on the first ``rungs[i]``. The
+    rungs before the last run at ``robust.screening_fidelity`` when one is given (a cheaper step that
+    ranks the designs as the study's does: benchmarks/bench_fidelity.py), the last on every
+    realisation at the study's fidelity. Returns each design's row id on the most realisations it
+    received, which designs stand on every one, and the race's record {"rungs", "designs" per rung,
+    "fidelity"}."""
+    rob = study.robust
+    fid = rob.screening_fidelity
+    ids = simulate_designs(study, X, origin, cycle, executor, progress, n_seeds=rungs[0], fidelity=fid)
+    latest = np.array(ids)
+    alive = np.arange(len(latest))
+    sizes = [len(alive)]
+    for i, n in enumerate(rungs[1:], start=1):
+        alive = alive[promoted(study, study.store.by_ids(latest[alive].tolist()), rob.keep_fraction)]
+        sizes.append(len(alive))
+        if not len(alive):
+            break
+        last = i == len(rungs) - 1
+        latest[alive] = simulate_designs(study, X[alive], origin, cycle, executor, progress,
+                                         n_seeds=None if last else n, fidelity=None if last else fid)  # fmt: skip
+    full = np.zeros(len(latest), bool)
+    if len(sizes) == len(rungs):
+        full[alive] = True
+    record = {"rungs": list(rungs), "designs": sizes, "fidelity": fid.label if fid else None}
+    return latest.tolist(), full, record
+
+
 def promoted(study: Study, rows: list[dict], fraction: float) -> np.ndarray:
-    """Successive halving's rung (Jamieson & Talwalkar, "Non-stochastic best arm identification and
-    hyperparameter optimization", AISTATS 2016): of designs aggregated on the first realisations
-    (``rows``), the ⌈fraction · n⌉ that go on to every realisation, best first by (constraints met,
-    non-dominated rank of the five metrics ÷ limits, worst ratio); a failed design goes no further.
-    Indices into ``rows``."""
+    """Successive halving's rung: of designs aggregated on the first realisations (``rows``), the
+    ⌈fraction · n⌉ that go on to more realisations, best first by (constraints met, non-dominated
+    rank of the five metrics ÷ limits, worst ratio); a failed design goes no further. Sorted indices
+    into ``rows``."""
     from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
     Y = metric_array(rows, study.outputs)
@@ -207,9 +243,13 @@ def successful_rows(study: Study) -> list[dict]:
     its row on the most."""
     rows = [r for r in study.store.simulations("WHERE status = 'ok'") if r["origin"] != "single"]
     best: dict[str, dict] = {}
+
+    def standing(r):  # the study's own fidelity first, then the most realisations
+        return (r.get("fidelity") is None, realisations_of(study, r))
+
     for r in rows:
         key = design_key(r)
-        if key not in best or realisations_of(study, r) > realisations_of(study, best[key]):
+        if key not in best or standing(r) > standing(best[key]):
             best[key] = r
     keep = {id(r) for r in best.values()}
     return [r for r in rows if id(r) in keep]
@@ -223,6 +263,11 @@ def design_key(row: dict) -> str:
 def realisations_of(study: Study, row: dict) -> int:
     """The training realisations a stored design's aggregate stands on (all of them unless stored fewer)."""
     return int(row.get("n_realisations") or study.n_training_realisations)
+
+
+def on_every_realisation(study: Study, row: dict) -> bool:
+    """Whether a stored design's aggregate stands on every training realisation at the study's fidelity."""
+    return row.get("fidelity") is None and realisations_of(study, row) == study.n_training_realisations
 
 
 def training_weights(study: Study, rows: list[dict] | None = None) -> np.ndarray | None:
@@ -372,11 +417,17 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
     if len(X) < 4:
         raise StageError(f"only {len(X)} successful simulations in the store; run 'crosswind sample' first")
 
+    rungs = study.robust.infill_rungs if study.robust is not None else None
+
     def evaluator(Xk, *, origin, cycle):
-        ids = simulate_designs(study, Xk, origin, cycle, executor)
+        if origin == "infill" and rungs:  # raced: the criterion sees the designs on every realisation
+            ids, full, _ = race(study, Xk, origin, cycle, executor, rungs)
+        else:
+            ids, full = simulate_designs(study, Xk, origin, cycle, executor), None
         if origin == "infill":  # which simulation answers which front row: the report's parity plot
             study.store.upsert_cycle(cycle, infill_sim_ids=ids)
-        return metric_array(study.store.by_ids(ids), study.outputs)
+        Y = metric_array(study.store.by_ids(ids), study.outputs)
+        return Y if full is None else Simulated(Y, full)
 
     s = loop_settings(study)
     bounded = study.bounded()
@@ -441,7 +492,7 @@ def _choose(
         rows.extend(study.store.by_ids(simulate_designs(study, Xc, origin, final, executor)))
         return metric_array(rows, study.outputs)
 
-    full = [r for r in done if realisations_of(study, r) == study.n_training_realisations]  # on every realisation
+    full = [r for r in done if on_every_realisation(study, r)]
     choice = decide(front, study.limits, s, simulate_shortlist, training_data(study, full), bounded)
     chosen = Decision.assemble(
         choice,

@@ -47,7 +47,8 @@ CREATE TABLE IF NOT EXISTS simulations (
     attempts INTEGER NOT NULL DEFAULT 0,
     created_at REAL NOT NULL,
     finished_at REAL,
-    n_realisations INTEGER           -- robust: the training realisations its aggregate stands on
+    n_realisations INTEGER,          -- robust: the training realisations its aggregate stands on
+    fidelity TEXT                    -- NULL: the study's own; else the cheaper fidelity (e.g. 'step 2 ms')
 );
 CREATE TABLE IF NOT EXISTS cycles (
     cycle INTEGER PRIMARY KEY,
@@ -155,6 +156,8 @@ class RunStore:
         have = {r["name"] for r in self.db.execute("PRAGMA table_info(simulations)").fetchall()}
         if "n_realisations" not in have:
             self.db.execute("ALTER TABLE simulations ADD COLUMN n_realisations INTEGER")
+        if "fidelity" not in have:
+            self.db.execute("ALTER TABLE simulations ADD COLUMN fidelity TEXT")
 
     # --- locking
     def _take_lock(self) -> None:
@@ -238,10 +241,11 @@ class RunStore:
         origin: str,
         cycle: int | None = None,
         n_realisations: int | None = None,
+        fidelity: str | None = None,
     ) -> list[int]:
         """Insert planned simulations (model_hash, design) as pending unless already known, with the
-        number of training realisations each stands on (robust studies). Returns the ids in the
-        given order (existing rows keep their results)."""
+        number of training realisations each stands on (robust studies) and its fidelity (None: the
+        study's own). Returns the ids in the given order (existing rows keep their results)."""
         ids = []
         now = time.time()
         with self.transaction() as db:
@@ -251,8 +255,8 @@ class RunStore:
                 if row is None:
                     cur = db.execute(
                         "INSERT INTO simulations(model_hash, design, origin, cycle, seq, status, created_at,"
-                        " n_realisations) VALUES(?, ?, ?, ?, ?, 'pending', ?, ?)",
-                        (h, json.dumps(design), origin, cycle, seq0 + n, now, n_realisations),
+                        " n_realisations, fidelity) VALUES(?, ?, ?, ?, ?, 'pending', ?, ?, ?)",
+                        (h, json.dumps(design), origin, cycle, seq0 + n, now, n_realisations, fidelity),
                     )
                     ids.append(int(cur.lastrowid))
                 else:
@@ -338,8 +342,9 @@ class RunStore:
 
     def accounting(self) -> dict:
         """What the study has cost so far: per origin of the designs (and, for a robust study, per
-        role and load case of its realisation runs) the runs finished, simulated seconds and
-        simulation wall seconds; and how many training realisations stand behind each design."""
+        role (train, screen: a race's cheaper fidelity, verify) and load case of its realisation runs)
+        the runs finished, simulated seconds and simulation wall seconds; and how many training
+        realisations each design received, at any fidelity."""
         by_origin = self.db.execute(
             "SELECT origin, COUNT(*) AS n, SUM(simulated_time_s) AS sim, SUM(wall_time_s) AS wall FROM simulations "
             "WHERE status != 'pending' GROUP BY origin ORDER BY origin"
@@ -354,7 +359,7 @@ class RunStore:
             per = [
                 r["n"]
                 for r in self.db.execute(
-                    "SELECT design, COUNT(DISTINCT seed) AS n FROM realisations WHERE role = 'train' "
+                    "SELECT design, COUNT(DISTINCT seed) AS n FROM realisations WHERE role IN ('train', 'screen') "
                     "AND status != 'pending' GROUP BY design"
                 ).fetchall()
             ]
@@ -414,7 +419,7 @@ class RunStore:
         if table == "cycles":
             return self._cycles_frame()
         if table == "simulations":
-            source, own = self.simulations(), ("id", "model_hash", "origin", "cycle", "n_realisations")
+            source, own = self.simulations(), ("id", "model_hash", "origin", "cycle", "n_realisations", "fidelity")
         elif table == "realisations":
             source, own = self.realisations(), ("id", "model_hash", "load_case", "seed", "role")
         else:

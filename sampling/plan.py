@@ -31,7 +31,7 @@ from sim.params import Scenario
 from sim.result import SimResult
 
 from .cases import cases_hash, combine
-from .realisations import RobustSpec, aggregate, with_track_seed
+from .realisations import Fidelity, RobustSpec, aggregate, with_track_seed
 
 
 class PlanError(InputError):
@@ -95,6 +95,13 @@ class EvaluationPlan:
     def first(self, n: int) -> EvaluationPlan:
         """The same plan on its first ``n`` realisations only (successive halving's first rung)."""
         return EvaluationPlan(self.cases, self.robust, tuple(self.seeds[:n]), self.own, self.case_seeds)
+
+    def at(self, fidelity: Fidelity | None) -> EvaluationPlan:
+        """The same plan with every load case at a cheaper ``fidelity`` (None: this plan)."""
+        if fidelity is None:
+            return self
+        cases = tuple((name, fidelity.apply(name, sc)) for name, sc in self.cases)
+        return EvaluationPlan(cases, self.robust, self.seeds, self.own, self.case_seeds)
 
     def _cases_on(self, j: int) -> list[tuple[str, Scenario]]:
         """The cases run on the plan's j-th realisation."""

@@ -29,7 +29,7 @@ import numpy as np
 
 from sim.errors import InputError
 from sim.metrics import LOWER_IS_WORSE
-from sim.params import Scenario, SpectrumIrregularity
+from sim.params import Scenario, SpectrumIrregularity, Time
 from sim.result import SimResult
 
 from .cases import combined_skeleton, metric_of
@@ -53,6 +53,10 @@ class RobustSpec:
     verify_seeds: tuple[int, ...] = ()
     initial_seeds: int | None = None  # successive halving: every sample design on this many first
     keep_fraction: float = 1.0 / 3.0  # … and this share of them on every training seed
+    rungs: tuple[int, ...] | None = None  # the sample's rungs: realisations per rung (e.g. 1, 2, 3), each rung
+    # the best keep_fraction of the one before; initial_seeds k is the same as rungs (k, all)
+    infill_rungs: tuple[int, ...] | None = None  # the loop's re-simulations raced the same way (e.g. 1, 3)
+    screening_fidelity: Fidelity | None = None  # the rungs before the last at a coarser solver step (cheaper)
 
     def __post_init__(self):
         if not self.track_seeds:
@@ -82,6 +86,68 @@ class RobustSpec:
                 )
         if not 0.0 < self.keep_fraction <= 1.0:
             raise RealisationError(f"keep_fraction must lie in (0, 1], got {self.keep_fraction:g}")
+        if self.rungs is not None and self.initial_seeds is not None:
+            raise RealisationError(
+                f"initial_seeds {self.initial_seeds} and rungs {list(self.rungs)}: give one (initial_seeds k is "
+                "rungs [k, all])"
+            )
+        for name in ("rungs", "infill_rungs"):
+            self._check_rungs(name, getattr(self, name))
+        if self.screening_fidelity is not None and self.sample_rungs is None:
+            raise RealisationError(
+                "screening_fidelity: the cheaper fidelity runs a race's rungs before the last; "
+                "give rungs (or initial_seeds)"
+            )
+
+    def _check_rungs(self, name: str, rungs: tuple[int, ...] | None) -> None:
+        if rungs is None:
+            return
+        n = len(self.track_seeds)
+        r = list(rungs)
+        if len(r) < 2 or r[0] < 1 or any(b <= a for a, b in zip(r, r[1:], strict=False)) or r[-1] != n:
+            raise RealisationError(
+                f"{name} {r}: give the realisations of each rung, at least two, increasing from >= 1 to the "
+                f"{n} track_seeds (e.g. {list(range(1, n + 1))})"
+            )
+        if self.aggregate != "mean":
+            raise RealisationError(
+                f"{name} with aggregate {self.aggregate!r}: a design on fewer realisations estimates the mean "
+                "without bias, not a max, mean + k sigma or CVaR; use aggregate: mean"
+            )
+
+    @property
+    def sample_rungs(self) -> tuple[int, ...] | None:
+        """Realisations per rung of the sample's race (None: every design on every realisation)."""
+        if self.rungs is not None:
+            return tuple(self.rungs)
+        if self.initial_seeds is not None:
+            return (self.initial_seeds, len(self.track_seeds))
+        return None
+
+
+@dataclass(frozen=True)
+class Fidelity:
+    """A cheaper fidelity of the same statistic: the load cases at a coarser solver step [s]
+    (benchmarks/bench_fidelity.py measures whether it ranks designs as the study's step does)."""
+
+    step: Time
+
+    def __post_init__(self):
+        if not 0.0 < self.step <= 0.01:
+            raise RealisationError(f"screening_fidelity.step must lie in (0, 10 ms], got {self.step * 1e3:g} ms")
+
+    @property
+    def label(self) -> str:
+        return f"step {self.step * 1e3:g} ms"
+
+    def apply(self, name: str, sc: Scenario) -> Scenario:
+        """Load case ``name`` at this fidelity; a step finer than the case's own is refused."""
+        if self.step < sc.solver.step:
+            raise RealisationError(
+                f"screening_fidelity.step {self.step * 1e3:g} ms is finer than load case {name!r}'s step "
+                f"{sc.solver.step * 1e3:g} ms: the cheaper fidelity must not be finer than the study's"
+            )
+        return sc.model_copy(update={"solver": sc.solver.model_copy(update={"step": self.step})})
 
 
 def with_track_seed(sc: Scenario, seed: int) -> Scenario:
