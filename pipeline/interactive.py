@@ -89,3 +89,32 @@ def figures_html(d: Designs, names, lower, upper, metric_labels, limits) -> str:
     return par.to_html(full_html=False, include_plotlyjs=True, config=config) + splom.to_html(
         full_html=False, include_plotlyjs=False, config=config
     )
+
+
+def histories_html(h_bench: dict, h_chosen: dict | None, wheelset: int = 1, *, include_js: bool = False) -> str:
+    """Zoomable time histories, benchmark vs chosen (plotly; ``include_js``: plotly.js inline, where the
+    page does not hold it yet): lateral and vertical wheel–rail forces of both wheels of ``wheelset`` (from 0) [kN],
+    car-body lateral acceleration [m/s²] and roll [deg]; the six panels share the time axis, so a
+    zoom in one (drag a box; double-click to reset) zooms them all."""
+    from plotly.subplots import make_subplots
+
+    titles = [f"wheelset {wheelset + 1}, {side} wheel: {q}" for q in ("lateral force Q [kN]",
+              "vertical force P [kN]") for side in ("left", "right")]  # fmt: skip
+    titles += ["car-body lateral acceleration [m/s²]", "car-body roll [deg]"]
+    fig = make_subplots(rows=3, cols=2, shared_xaxes="all", subplot_titles=titles, vertical_spacing=0.08)
+    for name, h, colour in (("benchmark", h_bench, "#222222"), ("chosen", h_chosen, "#d62728")):
+        if h is None:
+            continue
+        t = np.asarray(h["t"], float)
+        series = [(np.asarray(h["Q"][2 * wheelset + si]) / 1e3, 1, si + 1) for si in range(2)] + [
+            (np.asarray(h["P"][2 * wheelset + si]) / 1e3, 2, si + 1) for si in range(2)
+        ]
+        series += [(np.asarray(h["carbody_lateral_acceleration"]), 3, 1), (np.degrees(h["carbody_roll"]), 3, 2)]
+        for i, (y, row, col) in enumerate(series):
+            fig.add_scatter(x=t, y=y, name=name, legendgroup=name, showlegend=i == 0, row=row, col=col,
+                            line={"color": colour, "width": 1})  # fmt: skip
+    for col in (1, 2):
+        fig.update_xaxes(title_text="time [s]", row=3, col=col)
+    fig.update_layout(height=820, title="Time histories, benchmark vs chosen: drag a box to zoom (all panels), "
+                      "double-click to reset")  # fmt: skip
+    return fig.to_html(full_html=False, include_plotlyjs=include_js, config={"displaylogo": False, "responsive": True})

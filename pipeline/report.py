@@ -30,7 +30,7 @@ from . import figures
 from .errors import StageError
 from .histories import load_history
 from .provenance import versions
-from .stages import load_front_file, load_surrogate
+from .stages import load_front_file, load_surrogate, realisations_of, successful_rows
 from .study import Study
 
 
@@ -263,6 +263,7 @@ class _Ctx:
     bvec: object
     cvec: object
     rob: object
+    designs: object  # each design once, its row at the study's fidelity on the most realisations (ok only)
 
 
 # the measures of the other disciplines every run reports (not optimised), with the reference the
@@ -328,7 +329,7 @@ def _disciplines(r: _Ctx) -> None:
     """The constraints on the other disciplines: per constraint the bound, benchmark and chosen
     design on the training realisations, pass or fail, and the verification on unseen track; then
     the two-metric fronts of the safety objective H against each constrained metric."""
-    study, doc, sims, bench, chosen = r.study, r.doc, r.sims, r.bench, r.chosen
+    study, doc, bench, chosen = r.study, r.doc, r.bench, r.chosen
     if not study.constraints:
         return
     doc.heading("Disciplines: constraints across the load cases")
@@ -375,7 +376,7 @@ def _disciplines(r: _Ctx) -> None:
         rows,
         name="disciplines",
     )
-    ok = [s for s in sims if s["status"] == "ok" and s["origin"] != "single" and s["metrics"]]
+    ok = [s for s in r.designs if s["metrics"]]
     H = "wheelset_lateral_force_kN"
     panels, bp, cp = [], [], []
     safety = ", ".join(n for n, _ in study.cases if n not in study.loaded.own)
@@ -563,9 +564,20 @@ def _pareto_front(r: _Ctx) -> tuple[object, Front | None]:
     return model, front
 
 
-def _explore(r: _Ctx, front: Front | None) -> None:
+def _predicted_text(model, X: np.ndarray, labels: list[str]) -> list[str]:
+    """Hover lines of the final surrogate's prediction of the five metrics at designs X (n, d); empty
+    strings without a surrogate."""
+    if model is None or not len(X):
+        return [""] * len(X)
+    P = model.predict(X)[0][:, : len(METRIC_KEYS)]
+    return ["<b>predicted (final surrogate)</b><br>" + "<br>".join(f"{lab} = {v:.4g}" for lab, v in
+            zip(labels, p, strict=True)) for p in P]  # fmt: skip
+
+
+def _explore(r: _Ctx, front: Front | None, model=None) -> None:
     """Every simulated design, the final front as predicted, the benchmark and the chosen design in
-    interactive parallel coordinates and a scatter matrix (pipeline/interactive.py)."""
+    interactive parallel coordinates and a scatter matrix (pipeline/interactive.py); a simulated
+    design's hover shows the final surrogate's prediction beside its simulation."""
     from .interactive import Designs, design_text, figures_html
 
     sp, units, doc, chosen = r.sp, [v.unit for v in r.sp.variables], r.doc, r.chosen
@@ -578,10 +590,15 @@ def _explore(r: _Ctx, front: Front | None) -> None:
         group.append(g)
         text.append(design_text(sp.names, units, x, labels, y, kind, extra))
 
-    for row in r.sims:
-        if row["status"] == "ok" and row["metrics"]:
-            g = 2 if row["origin"] == "benchmark" else 0
-            add(sp.vector(row["design"], check_bounds=False), _vec(row["metrics"]), g, f"simulated ({row['origin']})")
+    n_all = r.study.n_training_realisations
+    rows = [row for row in r.designs if row["metrics"]]
+    Xs = np.array([sp.vector(row["design"], check_bounds=False) for row in rows]).reshape(-1, sp.dim)
+    predicted = _predicted_text(model, Xs, labels)
+    for row, x, extra in zip(rows, Xs, predicted, strict=True):
+        g = 2 if row["origin"] == "benchmark" else 0
+        n, fid = realisations_of(r.study, row), row.get("fidelity")
+        on = "" if n == n_all and not fid else f", {n} of {n_all} realisations" + (f" at {fid}" if fid else "")
+        add(x, _vec(row["metrics"]), g, f"simulated ({row['origin']}{on})", extra)
     if front is not None:
         for x, y in zip(front.X, front.F, strict=True):
             add(x, y, 1, "predicted (final front)")
@@ -594,7 +611,9 @@ def _explore(r: _Ctx, front: Front | None) -> None:
                 for k, m in ver["metrics"].items()
                 if m
             )
-        add(sp.vector(chosen.design, check_bounds=False), _vec(chosen.simulated), 3, "simulated (chosen)", extra)
+        xc = sp.vector(chosen.design, check_bounds=False)
+        extra = "<br>".join(t for t in (_predicted_text(model, xc[None, :], labels)[0], extra) if t)
+        add(xc, _vec(chosen.simulated), 3, "simulated (chosen)", extra)
     if not X:
         return
     doc.heading("Explore the designs")
@@ -734,6 +753,10 @@ def _histories(r: _Ctx) -> None:
                 "acceleration and roll: benchmark vs chosen"
                 + (f" (track seed {study.robust.track_seeds[0]})" if study.robust is not None else ""),
             )
+            from .interactive import histories_html
+
+            inline = not any("plotly-graph-div" in h for h in doc.html)  # plotly.js once per page
+            doc.interactive(histories_html(hb, hc, wheelset=1, include_js=inline), "time histories")
         train = study.cases[0][1].train
         if train is not None and hb is not None and hb.get("per_car") and (hc is None or hc.get("per_car")):
             g = study.cases[0][1].vehicle.geometry
@@ -774,6 +797,15 @@ def _histories(r: _Ctx) -> None:
             doc.table(["design", "metric", "maximum", "where", "time [s]", "distance [m]"], locs, name="max_locations")
 
 
+def _wall_text(store, sims) -> str:
+    """The simulations' summed and median wall time; a robust study's from its runs (a design's
+    aggregate rows share runs, e.g. a race's higher rung reuses the lower's)."""
+    runs = store.realisations() or sims
+    walls = [r["wall_time_s"] for r in runs if r["wall_time_s"]]
+    what = " per run" if runs is not sims else ""
+    return f"{sum(walls):.0f} in total, median{what} {np.median(walls or [0]):.1f}"
+
+
 def _reproducibility(r: _Ctx) -> None:
     """Hashes, seeds and versions."""
     study, store, exp, doc, sims, scen = r.study, r.store, r.exp, r.doc, r.sims, r.scen
@@ -791,11 +823,7 @@ def _reproducibility(r: _Ctx) -> None:
             *[[k, v] for k, v in versions().items()],
             ["versions when the run started", json.dumps(prov.get("versions", {}))],
             ["simulations by status", json.dumps(store.counts())],
-            [
-                "simulation wall time [s]",
-                f"{sum(r['wall_time_s'] or 0 for r in sims):.0f} in total, median "
-                f"{np.median([r['wall_time_s'] for r in sims if r['wall_time_s']] or [0]):.1f}",
-            ],
+            ["simulation wall time [s]", _wall_text(store, sims)],
             ["loop", store.get_meta("loop") or "–"],
         ],
         name="reproducibility",
@@ -820,12 +848,14 @@ def build_report(study: Study) -> Path:
 
     bvec = _vec(bench["metrics"]) if bench else None
     cvec = _vec(chosen.simulated) if chosen else None
-    r = _Ctx(study, store, exp, sp, out, doc, limits, sims, bench, chosen, cycles, sc, scen, bvec, cvec, study.robust)
+    designs = successful_rows(study)
+    r = _Ctx(study, store, exp, sp, out, doc, limits, sims, bench, chosen, cycles, sc, scen, bvec, cvec, study.robust,
+             designs)  # fmt: skip
     _what_was_studied(r)
     _outcome(r)
     _disciplines(r)
     model, front = _pareto_front(r)
-    _explore(r, front)
+    _explore(r, front, model)
     _chosen_design(r)
     _convergence_and_quality(r)
     _histories(r)

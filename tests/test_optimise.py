@@ -212,6 +212,43 @@ def test_failed_resimulations_are_excluded_not_fatal():
     assert np.isfinite(c["criterion_pct"]) and c["n_failed"] == 3
 
 
+def test_a_raced_cycle_judges_its_criterion_on_the_designs_on_every_realisation():
+    """With re-simulations raced over the realisations (optimise.loop.Simulated), a design left on
+    fewer realisations carries their scatter as well as the surrogate's error: the criterion is the
+    paper's over the designs on every realisation only. A wild estimate on one realisation (×3)
+    leaves it where the exact re-simulations put it."""
+    from optimise.loop import Simulated
+
+    crit = {}
+    for label, wild in (("exact", False), ("raced", True)):
+        prob, rec, _, s, make = _setup(max_cycles=1)
+
+        def evaluator(X, *, origin, cycle, wild=wild, prob=prob, rec=rec):
+            Y = prob(X)
+            rec.add(X, Y)
+            full = np.ones(len(X), bool)
+            if wild:
+                full[::2] = False
+                Y = Y.copy()
+                Y[::2] *= 3.0  # what one realisation might read
+            return Simulated(Y, full) if wild else Y
+
+        _loop(prob, rec, evaluator, s, make)
+        crit[label] = rec.cycles[0]["criterion_pct"]
+    prob, rec, _, s, make = _setup(max_cycles=1)
+
+    def evaluator_half(X, *, origin, cycle):  # the exact values of the designs on every realisation only
+        Y = prob(X)
+        rec.add(X, Y)
+        keep = np.ones(len(X), bool)
+        keep[::2] = False
+        return Simulated(np.where(keep[:, None], Y, np.nan), keep)
+
+    _loop(prob, rec, evaluator_half, s, make)
+    assert crit["raced"] == pytest.approx(rec.cycles[0]["criterion_pct"], rel=1e-9)
+    assert np.isfinite(crit["raced"]) and crit["raced"] != pytest.approx(crit["exact"], rel=1e-3)
+
+
 def test_resume_mid_loop_gives_the_same_result():
     prob, rec, evaluator, s, make = _setup(max_cycles=2)
     kw = dict(make_surrogate=make, space=prob.space, limits=np.full(5, 1.2))

@@ -103,8 +103,9 @@ def test_html_is_self_contained(report):
     assert not re.search(r"""(src|href)\s*=\s*["']?(https?:|//|file:)""", html)
     assert not re.search(r"""src\s*=\s*["'](?!data:)""", html)
     assert "@import" not in html and "<link" not in html
-    # the interactive section: plotly's two figures, the library inline once
-    assert html.count('class="plotly-graph-div"') == 2 and ">Explore the designs<" in html
+    # the interactive figures: the designs' two and the time histories, the library inline once
+    assert html.count('class="plotly-graph-div"') == 3 and ">Explore the designs<" in html
+    assert report.read_text().count("* plotly.js v") == 1
 
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
@@ -137,6 +138,137 @@ def test_report_renders_in_headless_chromium(report, tmp_path):
         timeout=120,
     )
     assert shot.stat().st_size > 50_000
+
+
+_BRUSH_PROBE = """
+<script>
+// test probe, not part of the report: drags along one parallel-coordinates axis as a user would
+// (mouse events on plotly's brush overlay) and writes what the figure then holds into the page
+window.addEventListener('load', function () {
+  setTimeout(function () {
+    var gd = Array.from(document.querySelectorAll('.plotly-graph-div'))
+      .find(function (g) { return g._fullData && g._fullData[0].type === 'parcoords'; });
+    var tr = gd._fullData[0], k = tr.dimensions.findIndex(function (d) { return d.label === AXIS; });
+    var out = {groups: Array.from(tr.line.color), labels: tr.dimensions.map(function (d) { return d.label; })};
+    var bg = gd.querySelectorAll('.axis-brush')[k].querySelector('.background').getBoundingClientRect();
+    var r = tr.dimensions[k].range, y = function (v) { return bg.top + (1 - (v - r[0]) / (r[1] - r[0])) * bg.height; };
+    var x = bg.left + bg.width / 2, y0 = y(VHI), y1 = y(VLO);
+    function ev(type, el, y) {
+      el.dispatchEvent(new MouseEvent(type, {bubbles: true, cancelable: true, view: window,
+                                             clientX: x, clientY: y, buttons: 1}));
+    }
+    ev('mousedown', gd.querySelectorAll('.axis-brush')[k].querySelector('.background'), y0);
+    ev('mousemove', document, (y0 + y1) / 2);
+    ev('mousemove', document, y1);
+    ev('mouseup', document, y1);
+    setTimeout(function () {
+      var range = gd.data[0].dimensions[k].constraintrange;
+      var vals = Array.from(gd._fullData[0].dimensions[k].values), a = tr.dimensions.findIndex(
+        function (d) { return d.label === 'alpha'; });
+      var alpha = Array.from(tr.dimensions[a].values);
+      out.range = range;
+      out.kept_alpha = alpha.filter(function (v, i) { return vals[i] >= range[0] && vals[i] <= range[1]; });
+      document.body.setAttribute('data-probe', JSON.stringify(out));
+    }, 500);
+  }, 1500);
+});
+</script>
+"""
+
+
+def _probed(report, tmp_path, probe: str) -> dict:
+    """The report opened offline in headless Chromium with a test ``probe`` script added; what the
+    probe wrote into the page's ``data-probe`` attribute (JSON)."""
+    import html as html_mod
+    import json
+
+    page = tmp_path / "probe.html"
+    page.write_text(report.read_text().replace("</body>", probe + "</body>"), encoding="utf-8")
+    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--disable-background-networking",
+             "--disable-component-update", "--disable-sync", f"--user-data-dir={tmp_path / 'profile'}",
+             "--virtual-time-budget=10000", "--window-size=1200,4000"]  # fmt: skip
+    dom = subprocess.run([CHROMIUM, *flags, "--dump-dom", page.as_uri()], capture_output=True, text=True, timeout=180)
+    m = re.search(r'data-probe="([^"]*)"', dom.stdout)
+    assert m, dom.stderr[-2000:]
+    return json.loads(html_mod.unescape(m.group(1)))
+
+
+_ZOOM_PROBE = """
+<script>
+// test probe, not part of the report: zooms one panel of the time histories and reads every panel's axis
+window.addEventListener('load', function () {
+  setTimeout(function () {
+    var gd = Array.from(document.querySelectorAll('.plotly-graph-div')).pop();
+    var out = {n: gd._fullData.length, len: gd._fullData.map(function (t) { return t.x.length; }),
+               names: gd._fullData.map(function (t) { return t.name; })};
+    Plotly.relayout(gd, {'xaxis4.range': [T0, T1]}).then(function () {
+      var L = gd._fullLayout;
+      out.ranges = Object.keys(L).filter(function (k) { return /^xaxis\\d*$/.test(k); }).map(function (k) {
+        return L[k].range; });
+      document.body.setAttribute('data-probe', JSON.stringify(out));
+    });
+  }, 1500);
+});
+</script>
+"""
+
+
+@pytest.mark.skipif(CHROMIUM is None and not os.environ.get("CI"), reason="Chromium is not installed here")
+def test_time_histories_zoom_together_benchmark_and_chosen(report, tmp_path):
+    """The interactive time histories hold the benchmark and the chosen design in each of the six
+    panels at the stored histories' full resolution; zooming one panel's time axis zooms them all."""
+    from pipeline.histories import load_history
+
+    study = open_study(load(CONFIGS / "quick.yaml", SMALL), report.parent.parent, writer=False)
+    hb = load_history(study.store.root, "benchmark", study.space.benchmark())
+    study.store.close()
+    t0, t1 = 0.3, 0.6
+    got = _probed(report, tmp_path, _ZOOM_PROBE.replace("T0", str(t0)).replace("T1", str(t1)))
+    assert got["n"] == 12 and sorted(set(got["names"])) == ["benchmark", "chosen"]
+    assert set(got["len"]) == {len(hb["t"])}
+    assert len(got["ranges"]) == 6 and all(r == pytest.approx([t0, t1]) for r in got["ranges"])
+
+
+@pytest.mark.skipif(CHROMIUM is None and not os.environ.get("CI"), reason="Chromium is not installed here")
+def test_parallel_coordinates_hold_every_design_and_a_brush_keeps_the_designs_in_its_range(report, tmp_path):
+    """Rendered offline in headless Chromium: the parallel-coordinates figure draws one line per
+    simulated design (each once), one per final-front design and one for the benchmark and the
+    chosen design; a drag along the Q/P ÷ limit axis (mouse events, as a user brushes) leaves exactly
+    the designs the run store says lie in the brushed range."""
+    import json
+
+    import numpy as np
+
+    from optimise.choice import Decision
+    from pipeline.stages import load_front_file, successful_rows
+    from pipeline.store import RunStore
+
+    run = report.parent.parent
+    st = RunStore(run, writer=False, create=False)
+    study = open_study(load(CONFIGS / "quick.yaml", SMALL), run, writer=False)
+    chosen = Decision.from_dict(json.loads(st.get_meta("chosen")))
+    front = load_front_file(st.root / chosen.front_path)
+    rows = [r for r in successful_rows(study) if r["metrics"]]
+    limit = study.limits[0]
+    qp = [r["metrics"]["derailment_coefficient"] / limit for r in rows] + list(front.F[:, 0] / limit)
+    qp.append(chosen.simulated["derailment_coefficient"] / limit)
+
+    probe = _BRUSH_PROBE.replace("AXIS", json.dumps("Q/P ÷ limit"))  # from the median Q/P to 1.1 x the largest
+    probe = probe.replace("VLO", f"{np.median(qp):.6g}").replace("VHI", f"{1.1 * max(qp):.6g}")
+    got = _probed(report, tmp_path, probe)
+    groups = np.array(got["groups"])
+    assert (groups == 1).sum() == len(front)  # one line per front design
+    assert (groups == 0).sum() + (groups == 2).sum() == len(rows) and (groups == 2).sum() == 1 == (groups == 3).sum()
+
+    lo, hi = got["range"]
+    assert 0 <= lo < hi  # the drag made a brush
+    alpha = [r["design"]["alpha"] for r in rows] + list(front.X[:, study.space.names.index("alpha")])
+    alpha.append(chosen.design["alpha"])
+    expected = sorted(a for a, q in zip(alpha, qp, strict=True) if lo <= q <= hi)
+    assert 0 < len(expected) < len(alpha)  # the brush keeps some designs and drops others
+    assert sorted(got["kept_alpha"]) == pytest.approx(expected, rel=1e-9)
+    study.store.close()
+    st.close()
 
 
 def test_report_is_written_while_another_process_holds_the_run(report):

@@ -77,6 +77,21 @@ def test_paired_difference_matches_a_t_interval_and_says_the_verdict():
         ("robust.initial_seeds=2", "initial_seeds 2: give at least 1 and fewer than the 2 track_seeds"),
         ("robust.keep_fraction=0", r"keep_fraction must lie in \(0, 1\]"),
         ("robust={track_seeds: [1, 2], initial_seeds: 1, aggregate: max}", "estimates the mean without bias"),
+        ("robust.rungs=[2, 1]", r"rungs \[2, 1\]: give the realisations of each rung, at least two, increasing"),
+        ("robust.rungs=[1]", r"rungs \[1\]: give the realisations of each rung, at least two"),
+        ("robust.rungs=[0, 2]", r"rungs \[0, 2\]: .* from >= 1 to the 2 track_seeds"),
+        ("robust.infill_rungs=[1, 3]", r"infill_rungs \[1, 3\]: .* to the 2 track_seeds"),
+        ("robust={track_seeds: [1, 2], rungs: [1, 2], initial_seeds: 1}", "give one"),
+        ("robust={track_seeds: [1, 2], infill_rungs: [1, 2], aggregate: cvar}", "estimates the mean without bias"),
+        ("robust.screening_fidelity={step: 2 ms}", "runs a race's rungs before the last; give rungs"),
+        (
+            "robust={track_seeds: [1, 2], rungs: [1, 2], screening_fidelity: {step: 20 ms}}",
+            r"screening_fidelity.step must lie in \(0, 10 ms\], got 20 ms",
+        ),
+        (
+            "robust={track_seeds: [1, 2], rungs: [1, 2], screening_fidelity: {step: 1 ms}}",
+            "screening_fidelity.step 1 ms is finer than load case 'scenario''s step 2 ms",
+        ),
     ],
 )
 def test_bad_robust_settings_are_refused_before_any_work(override, message):
@@ -84,6 +99,11 @@ def test_bad_robust_settings_are_refused_before_any_work(override, message):
     with pytest.raises(ConfigError, match=message) as err:
         load(CONFIGS / "quick.yaml", [*base, override])
     assert "robust" in str(err.value) and "quick.yaml" in str(err.value)
+
+
+def test_a_race_with_a_gaussian_process_is_refused():
+    with pytest.raises(ConfigError, match="robust.rungs with surrogate.kind gp"):
+        load(CONFIGS / "quick.yaml", ["robust.track_seeds=[1, 2]", "robust.rungs=[1, 2]", "surrogate.kind=gp"])
 
 
 def test_track_seeds_need_a_random_irregularity():
@@ -302,4 +322,58 @@ def test_successive_halving_races_the_sample_on_one_realisation_and_resumes(tmp_
     before = len(study.store.db.execute("SELECT id FROM realisations").fetchall())
     stage_sample(study, ex)
     assert len(study.store.db.execute("SELECT id FROM realisations").fetchall()) == before
+    study.store.close()
+
+
+class _KilledAfter:
+    """An executor that is killed (KeyboardInterrupt) after ``n`` results, as a study is by Ctrl-C."""
+
+    def __init__(self, inner, n: int):
+        self.inner, self.left = inner, n
+
+    def run(self, fn, items):
+        for out in self.inner.run(fn, items):
+            if self.left == 0:
+                raise KeyboardInterrupt
+            self.left -= 1
+            yield out
+
+
+@pytest.mark.slow
+def test_a_race_in_rungs_at_a_screening_fidelity_resumes_without_rerunning_a_realisation(tmp_path):
+    """robust.rungs [1, 2, 3], keep 1/3, screening_fidelity 4 ms: 9 sample designs on the first seed
+    and the best 3 on two at 4 ms (role 'screen'), the best 1 on all three at the study's 2 ms. The
+    surrogate takes each design once, its row at the study's fidelity first, weighted by its share
+    of the realisations. Killed mid-race, the study resumes with every stored realisation kept."""
+    from pipeline.stages import open_study, stage_sample, training_data, training_weights
+    from sampling.executors import LocalPool
+
+    sets = ["scenario.solver.end_time=1 s", "robust.track_seeds=[11, 12, 13]", "robust.verify_seeds=[21]",
+            "robust.rungs=[1, 2, 3]", "robust.screening_fidelity={step: 4 ms}", "sampling.n_initial=9"]  # fmt: skip
+    study = open_study(load(CONFIGS / "quick_robust.yaml", sets), tmp_path)
+    ex = LocalPool(workers=2)
+    with pytest.raises(KeyboardInterrupt):
+        stage_sample(study, _KilledAfter(ex, 8))  # the benchmark's 3 runs, then 5 of the first rung's 9
+    db = study.store.db
+    before = dict(db.execute("SELECT model_hash, finished_at FROM realisations WHERE status != 'pending'").fetchall())
+    assert len(before) == 8
+    stage_sample(study, ex)
+    runs = db.execute("SELECT model_hash, design, seed, role, finished_at FROM realisations").fetchall()
+    assert all(before[h] == t for h, _, _, _, t in runs if h in before)  # nothing stored was run again
+    seeds: dict[tuple[str, str], set] = {}
+    for _, design, seed, role, _ in runs:
+        seeds.setdefault((design, role), set()).add(seed)
+    per_role = {role: sorted(len(s) for (_, r), s in seeds.items() if r == role) for role in ("screen", "train")}
+    assert per_role["screen"] == [1] * 6 + [2] * 3  # every design on one, the best third on two, at 4 ms
+    assert per_role["train"] == [3, 3]  # the benchmark and the best of the three, on all three at 2 ms
+    assert json.loads(study.store.get_meta("halving")) == {"rungs": [1, 2, 3], "designs": [9, 3, 1],
+                                                           "fidelity": "step 4 ms"}  # fmt: skip
+    X, _ = training_data(study)
+    w = training_weights(study)
+    assert len(X) == 10 and sorted(np.round(w, 6).tolist()) == [round(1 / 3, 6)] * 6 + [round(2 / 3, 6)] * 2 + [1.0] * 2
+    fid = {r["fidelity"] for r in study.store.simulations() if r["origin"] == "lhs" and r["n_realisations"] == 3}
+    assert fid == {None}  # the design on every realisation is judged at the study's fidelity
+    n = len(runs)
+    stage_sample(study, ex)
+    assert len(db.execute("SELECT id FROM realisations").fetchall()) == n
     study.store.close()
