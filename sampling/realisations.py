@@ -166,10 +166,16 @@ def with_track_seed(sc: Scenario, seed: int) -> Scenario:
     if isinstance(irr, SpectrumIrregularity):
         irr = irr.model_copy(update={"seed": int(seed)})  # an int, the field's only constraint
         update["track"] = sc.track.model_copy(update={"irregularity": irr})
-    if sc.wind.history.kind == "turbulent":
-        update["wind"] = sc.wind.model_copy(
-            update={"history": sc.wind.history.model_copy(update={"seed": int(seed)})}
-        )  # a train with a turbulent wind is refused by the scenario (no coherence between cars yet)
+
+    def reseeded(w):
+        if w is None or w.history.kind != "turbulent":
+            return w
+        return w.model_copy(update={"history": w.history.model_copy(update={"seed": int(seed)})})
+
+    update["wind"] = reseeded(sc.wind)
+    if sc.train is not None and any(c.wind is not None for c in sc.train.cars):  # a car's own wind, the same field
+        cars = [c.model_copy(update={"wind": reseeded(c.wind)}) for c in sc.train.cars]
+        update["train"] = sc.train.model_copy(update={"cars": cars})
     return sc.model_copy(update=update)
 
 

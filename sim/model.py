@@ -41,7 +41,7 @@ from .parts.monitor import StopRules
 from .parts.suspension import add_primary, add_secondary
 from .parts.windloads import WindLoads
 from .track import Irregularity, Layout, layout_geometry, realise
-from .wind import turbulent_gust
+from .wind import turbulent_gusts
 
 
 @dataclass
@@ -183,7 +183,8 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
             if gust.start_position is None
             else motion.time_at(gust.start_position + route_x0.max() - cb_route0, sc.solver.end_time)
         )
-    turbulence = [turbulent_gust(w, sc) for w in car_winds]
+    cb_route = [car.frames[0].x - float(ws_x.min()) for car in cars]  # each car body's route position at t = 0 [m]
+    turbulence = turbulent_gusts(car_winds, [cb_route[0] - x for x in cb_route], sc)  # one field, cars behind the head
     wind = WindLoads(mbs, cars, car_winds, gust_starts, turbulence)
     wind.hold_when_steady(motion.constant, layout.straight)
     frames = [f for car in cars for f in car.frames]

@@ -315,7 +315,8 @@ class WindHistory(Strict):
     "Chinese hat", whose normative shape this project could not verify). turbulent: after the ramp,
     w = mean + u(t), u the along-wind gust a train running square to the wind sees in von Kármán
     turbulence of ``turbulence_intensity`` σ/mean and integral ``length_scale`` (sim/turbulence.py),
-    realisation ``seed``."""
+    realisation ``seed``; the cars of a train see one field, each car's gust delayed and partly
+    coherent with the car's ahead (``coherence_decay``)."""
 
     kind: Literal["ramp", "harmonic", "gust", "turbulent"] = "ramp"
     reference_speed: Speed = Field("15 m/s", gt=0)
@@ -337,6 +338,17 @@ class WindHistory(Strict):
     turbulence_intensity: float = Field(0.0, ge=0, le=1, description="turbulent: σ_u / mean wind [-]")
     length_scale: Length = Field("40 m", gt=0, description="turbulent: integral length scale L_u^x")
     seed: int = Field(0, description="turbulent: the gust's realisation")
+    spectrum: Literal["von_karman", "en1991"] = Field(
+        "von_karman",
+        description="turbulent: the along-wind spectrum, von Kármán's or EN 1991-1-4 Annex B's (B.1); the cross-wind "
+        "component of the moving-point spectrum is von Kármán's in both",
+    )
+    coherence_decay: float = Field(
+        10.0,
+        gt=0,
+        description="turbulent, a train: C of Davenport's coherence exp(-C n b / W) between the cars' gusts "
+        "(Davenport 1961's exponential form; the value 10 is ASSUMED, a common choice for horizontal separations)",
+    )
 
 
 class AeroCoefficients(Strict):
@@ -605,12 +617,20 @@ class Scenario(Strict):
         return self
 
     @model_validator(mode="after")
-    def _turbulence_of_one_car(self):
-        if self.train is not None and any(w.history.kind == "turbulent" for w in self.winds()):
-            raise ValueError(
-                "wind.history.kind turbulent with a train: the cars would see one gust, fully coherent; the "
-                "coherence between cars is not modelled yet, so a turbulent wind is for one car"
-            )
+    def _one_turbulent_field(self):
+        """The cars of a train meet one turbulent field: their turbulent winds must describe the same one."""
+        cars = [(name, w) for name, w in self.cars() if w.history.kind == "turbulent"]
+        keys = ("mean_speed", "reference_speed", "turbulence_intensity", "length_scale", "seed", "spectrum",
+                "coherence_decay")  # fmt: skip
+        field = lambda w: ({k: getattr(w.history, k) for k in keys}, w.ramp_time)  # noqa: E731
+        for name, w in cars[1:]:
+            if field(w) != field(cars[0][1]):
+                raise ValueError(
+                    f"train car {name!r}: its turbulent wind {field(w)} differs from car {cars[0][0]!r}'s "
+                    f"{field(cars[0][1])}; the cars of a train meet one turbulent field (mean speed, intensity, "
+                    "length scale, seed, coherence decay and ramp shared; a car's wind may differ in its scale or "
+                    "coefficients)"
+                )
         return self
 
     @model_validator(mode="after")

@@ -23,7 +23,7 @@ import numpy as np
 
 from .analytic.formulas import relative_wind
 from .params import Wind
-from .turbulence import GustSeries, realise_gust
+from .turbulence import GustSeries, realise_gusts
 
 
 def ramp(t: float | np.ndarray, ramp_time: float):
@@ -78,15 +78,27 @@ def wind_speed(wind: Wind, t: float, *, gust_start: float | None = None, turbule
     return mean
 
 
-def turbulent_gust(wind: Wind, sc) -> GustSeries | None:
-    """The realised gust a turbulent ``wind`` adds after its ramp in scenario ``sc`` (the train at its
-    initial speed square to the wind), None for any other history or zero intensity."""
-    h = wind.history
-    if h.kind != "turbulent" or h.turbulence_intensity == 0 or wind.scale == 0:
-        return None
+def turbulent_gusts(winds: list[Wind], offsets, sc) -> list[GustSeries | None]:
+    """The realised gusts the cars' turbulent ``winds`` add after their ramp in scenario ``sc`` (the
+    train at its initial speed square to the wind), the cars ``offsets`` [m] behind the head car (one
+    field: sim.turbulence.realise_gusts); None for a car of any other history, zero intensity or
+    zero scale."""
+    out: list[GustSeries | None] = [None] * len(winds)
+    live = [i for i, w in enumerate(winds) if w.history.kind == "turbulent" and w.history.turbulence_intensity > 0]
+    live = [i for i in live if winds[i].scale != 0]
+    if not live:
+        return out
+    w0 = winds[live[0]]
+    h = w0.history
     mean = h.mean_speed or h.reference_speed
-    duration = max(sc.solver.end_time - wind.ramp_time, 1.0)
-    return realise_gust(h.turbulence_intensity * mean, h.length_scale, mean, sc.speed, duration, h.seed)
+    duration = max(sc.solver.end_time - w0.ramp_time, 1.0)
+    d = np.asarray(offsets, dtype=float)
+    field = realise_gusts(h.turbulence_intensity * mean, h.length_scale, mean, sc.speed, duration, h.seed,
+                          d[live[0]:] - d[live[0]], decay=h.coherence_decay, spectrum=h.spectrum)  # fmt: skip
+    for k, g in zip(range(live[0], len(winds)), field, strict=True):
+        if k in live:
+            out[k] = g
+    return out
 
 
 def load_factor(wind: Wind, t: float, *, gust_start: float | None = None, turbulence=None) -> float:
@@ -165,7 +177,8 @@ def describe(wind: Wind, train_speed: float) -> str:
         "ramp": "held",
         "harmonic": f"harmonic ±{h.amplitude:g} m/s at {h.frequency:g} Hz",
         "gust": f"gust to {h.peak_speed or mean:g} m/s ({h.rise_time:g} s rise, {h.hold_time:g} s hold)",
-        "turbulent": f"turbulent (von Kármán, intensity {h.turbulence_intensity:g}, L {h.length_scale:g} m, "
+        "turbulent": f"turbulent ({'von Kármán' if h.spectrum == 'von_karman' else 'EN 1991-1-4 Annex B'}, "
+        f"intensity {h.turbulence_intensity:g}, L {h.length_scale:g} m, "
         f"seed {h.seed})",
     }[h.kind]
     return f"{head}; from the {wind.from_side}, ramp {wind.ramp_time:g} s, then {tail}"

@@ -177,6 +177,22 @@ def test_the_moving_point_spectrum_keeps_the_variance_and_is_von_karmans_at_rest
     assert np.all(fast[n < 0.05] < rest[n < 0.05]) and np.all(fast[n > 0.5] > rest[n > 0.5])
 
 
+def test_en1991_annex_b_spectrum_keeps_the_variance_at_rest_and_moving():
+    """EN 1991-1-4 (B.1), nS/σ² = 6.8 f_L/(1 + 10.2 f_L)^(5/3): its integral is σ² at rest, and the
+    moving-point spectrum built on it keeps σ² too; at 0.1 Hz, U 15 m/s, L 40 m the standard's
+    value nS/σ² = 6.8·0.267/(1 + 10.2·0.267)^(5/3) = 1.813/8.93 = 0.203."""
+    from scipy.integrate import quad
+
+    from sim.turbulence import en1991_u, moving_point_psd
+
+    sigma, length, mean = 2.0, 40.0, 15.0
+    rest = quad(lambda n: en1991_u(np.array([n]), sigma, length, mean)[0], 0, np.inf, limit=400)[0]
+    moving = quad(lambda n: moving_point_psd(np.array([n]), sigma, length, mean, 97.2, "en1991")[0], 0, np.inf,
+                  limit=400)[0]  # fmt: skip
+    assert rest == pytest.approx(sigma**2, rel=1e-3) and moving == pytest.approx(sigma**2, rel=1e-3)
+    assert 0.1 * en1991_u(np.array([0.1]), 1.0, length, mean)[0] == pytest.approx(0.203, abs=0.0005)
+
+
 def test_realised_gusts_have_the_target_mean_variance_and_spectrum_over_many_seeds():
     """40 seeded 160 s gusts: mean ~0, the variance of the band realised, and Welch's estimate of the
     spectrum within its error of the target in every octave from 0.05 to 10 Hz."""
@@ -215,12 +231,51 @@ def test_a_turbulent_wind_of_zero_intensity_is_the_steady_wind_bit_for_bit():
     assert gusty.metrics["derailment_coefficient"] != steady.metrics["derailment_coefficient"]
 
 
-def test_a_turbulent_wind_on_a_train_is_refused():
+def test_the_cars_gusts_lag_the_head_cars_and_decorrelate_as_davenports_coherence_says():
+    """Three cars 0, 25 and 400 m behind the head car in one field (350 km/h, 15 m/s, σ 3 m/s), 60
+    seeds of 160 s: every car's gust keeps the moving-point variance; the car d behind meets the
+    head car's field τ = d·V/W² later; and at zero lag on their own paths, the correlation of two
+    cars' gusts is Σ S(n) γ(n, b) / Σ S(n) with γ = exp(−C n b / W), b = d·U/W, whatever their
+    distance: 0.77 at 25 m, 0.24 at 400 m."""
+    from sim.turbulence import moving_point_psd, realise_gusts
+
+    sigma, length, mean, v, C = 3.0, 40.0, 15.0, 97.2, 10.0
+    d = np.array([0.0, 25.0, 400.0])
+    w = np.hypot(mean, v)
+    runs = [realise_gusts(sigma, length, mean, v, 160.0, seed, d, decay=C) for seed in range(60)]
+    u = np.stack([[g.u for g in r] for r in runs])  # (seed, car, sample), each on its own path's time
+    var = u.var(axis=2).mean(axis=0)
+    assert var[1] == pytest.approx(var[0], rel=0.05) and var[2] == pytest.approx(var[0], rel=0.05)
+    g = runs[0]
+    assert [g[j].t0 - g[0].t0 for j in (1, 2)] == pytest.approx(d[1:] * v / w**2, rel=1e-12)  # the lag τ
+    n = np.fft.rfftfreq(u.shape[2], g[0].dt)[1:]
+    S = moving_point_psd(n, sigma, length, mean, v)
+    for j in (1, 2):
+        theory = float(np.sum(S * np.exp(-C * n * d[j] * mean / w / w)) / np.sum(S))
+        est = np.mean(
+            np.sum(u[:, 0] * u[:, j], axis=1) / np.sqrt(np.sum(u[:, 0] ** 2, axis=1) * np.sum(u[:, j] ** 2, axis=1))
+        )
+        assert est == pytest.approx(theory, abs=0.04), (d[j], theory)
+    assert float(np.sum(S * np.exp(-C * n * 25 * mean / w / w)) / np.sum(S)) == pytest.approx(0.77, abs=0.01)
+
+
+def test_the_cars_of_a_train_meet_one_turbulent_field():
+    """A three-car train in a turbulent wind runs, each car's own wind turbulent with the same field;
+    a car whose turbulent wind names another field (here another seed) is refused, naming the car;
+    a realisation seed reseeds every car's gusts."""
     from pipeline.config import load
     from pipeline.errors import ConfigError
+    from sampling.realisations import with_track_seed
+    from sim.simulate import simulate
 
-    with pytest.raises(ConfigError, match="coherence between cars is not modelled yet"):
-        load(CONFIGS / "three_car_quick.yaml", ["scenario.wind.history.kind=turbulent"])
+    sets = [f"scenario.train.cars.{i}.wind.history.{k}" for i in range(3) for k in ("kind=turbulent",
+            "turbulence_intensity=0.15")]  # fmt: skip
+    with pytest.raises(ConfigError, match="train car 'tail': its turbulent wind .* differs from car 'head'"):
+        load(CONFIGS / "three_car_quick.yaml", [*sets, "scenario.train.cars.2.wind.history.seed=4"])
+    sc = load(CONFIGS / "three_car_quick.yaml", [*sets, "scenario.solver.end_time=0.6 s"]).experiment.build_scenario()
+    assert {c.wind.history.seed for c in with_track_seed(sc, 9).train.cars} == {9}
+    r = simulate(sc)
+    assert r.ok and r.per_car is not None and len(r.per_car) == 3
 
 
 def test_a_realisation_seed_draws_the_track_and_the_gusts_together():
