@@ -214,6 +214,13 @@ def test_a_robust_study_stores_every_realisation_aggregates_verifies_and_resumes
     table = __import__("pandas").read_csv(tmp_path / "realisations.csv")
     assert len(table) == len(_realisation_rows(tmp_path)) and {"seed", "role", "load_case"} <= set(table.columns)
     assert set(table["seed"]) >= {11, 12, 21, 22, 23} and "metric.derailment_coefficient" in table.columns
+    stored = {r["id"]: r for r in _realisation_rows(tmp_path)}  # the rows read back are the store's
+    for row in table.to_dict("records"):
+        r = stored[row["id"]]
+        assert (row["seed"], row["role"], row["load_case"], row["status"]) == (r["seed"], r["role"], r["load_case"],
+                                                                                r["status"])  # fmt: skip
+        for k, v in (r["metrics"] or {}).items():
+            assert row[f"metric.{k}"] == pytest.approx(v, rel=1e-12)
     assert set(st["verification"]) == set(METRIC_KEYS)
     for m in st["verification"].values():
         assert m["n"] == 3 and m["ci_low_pct"] <= m["mean_diff_pct"] <= m["ci_high_pct"]
