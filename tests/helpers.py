@@ -25,3 +25,12 @@ def pid_after(seconds: float) -> int:
     """The worker's process id, after a pause [s]."""
     time.sleep(seconds)
     return os.getpid()
+
+
+def mark_then_sleep(marker: str, seconds: float) -> int:
+    """Writes the worker's process id to ``marker`` (a file path), then pauses [s]; returns the id."""
+    with open(marker + ".tmp", "w") as f:
+        f.write(str(os.getpid()))
+    os.replace(marker + ".tmp", marker)  # whole, or not there
+    time.sleep(seconds)
+    return os.getpid()

@@ -1,3 +1,4 @@
+import os
 import time
 
 import numpy as np
@@ -88,19 +89,25 @@ def test_dask_local_cluster_gives_the_same_results_as_the_local_pool():
     assert {i: r.metrics for i, r in local.items()} == {i: r.metrics for i, r in dask.items()}
 
 
-def test_local_pool_keeps_its_workers_between_runs_and_drops_an_abandoned_runs_results():
+def test_local_pool_keeps_its_workers_between_runs_and_drops_an_abandoned_runs_results(tmp_path):
     pool = LocalPool(workers=2, timeout_s=30.0)
     first = dict(pool.run(helpers.pid_after, [(1, (0.0,)), (2, (0.2,))]))
     second = dict(pool.run(helpers.pid_after, [(1, (0.0,)), (2, (0.2,))]))
     assert {o["kind"] for o in [*first.values(), *second.values()]} == {"result"}
     assert {o["value"] for o in second.values()} <= {o["value"] for o in first.values()}  # same processes
     # a consumer that stops after the first result: the other task's result must not reach the next run
-    it = pool.run(helpers.pid_after, [(7, (0.0,)), (8, (1.0,))])
+    marker = tmp_path / "abandoned"
+    it = pool.run(helpers.mark_then_sleep, [(7, (str(tmp_path / "first"), 0.0)), (8, (str(marker), 30.0))])
     next(it)
-    it.close()
+    deadline = time.monotonic() + 60.0
+    while not marker.exists() and time.monotonic() < deadline:  # task 8 is running in its worker
+        time.sleep(0.05)
+    it.close()  # abandoned with task 8 still running
+    busy = int(marker.read_text())
+    with pytest.raises(ProcessLookupError):  # its worker was stopped, so no result of it can come later
+        os.kill(busy, 0)
     third = dict(pool.run(helpers.pid_after, [(8, (0.0,))]))
-    assert set(third) == {8} and third[8]["kind"] == "result"
-    time.sleep(1.5)  # the abandoned task would have finished by now
+    assert set(third) == {8} and third[8]["kind"] == "result" and third[8]["value"] != busy
     fourth = dict(pool.run(helpers.pid_after, [(9, (0.0,))]))
     assert set(fourth) == {9}
     pool.close()
