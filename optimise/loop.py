@@ -208,32 +208,12 @@ def run_loop(
             reason = f"simulation budget of {s.max_simulations} reached"
             break
         X, Y = recorder.training_data()
-        model = recorder.load_surrogate(c)
-        if model is None:
-            log(f"cycle {c}: training the surrogate on {len(X)} simulations")
-            try:
-                w = recorder.training_weights()  # the realisations behind each target, or None
-                model = make_surrogate().fit(X, Y, weights=w)
-                quality = assess(X, Y, w) if assess else None
-            except SurrogateFitError as exc:  # a study never crashes on a fit: it stops with the reason
-                reason = f"cycle {c}: the surrogate could not be fitted to {len(X)} simulations: {exc}"
-                log(reason)
-                break
-            recorder.save_cycle(
-                c, n_train=len(X), surrogate_path=recorder.save_surrogate(c, model), quality=quality, stage="trained"
-            )
-        front = recorder.load_front(c)
-        if front is None:
-            log(f"cycle {c}: NSGA-III on the surrogate ({s.population} x {s.generations})")
-            front = optimise_on(model, space, limits, s, c, X_train=X, Y_train=Y, constraints=constraints)
-            if s.infill_strategy == "optimistic":
-                front = front.replace(
-                    **optimistic_pool(model, space, limits, s, c, X_train=X, Y_train=Y, constraints=constraints)
-                )
-            hv = hypervolume(front.F, limits)
-            recorder.save_cycle(
-                c, front_path=recorder.save_front(c, front), n_front=len(front.F), hypervolume=hv, stage="optimised"
-            )
+        model = _trained(recorder, make_surrogate, assess, c, X, Y, log)
+        if isinstance(model, str):  # the fit failed: the study stops with the reason
+            reason = model
+            break
+        front = _front(recorder, model, space, limits, s, c, X, Y, constraints, log)
+        final = c
         if not len(front) and not (front.pool_X is not None and len(front.pool_X)):
             reason = (
                 f"cycle {c}: NSGA-III found no design the surrogate predicts to meet the constraints"
@@ -242,48 +222,86 @@ def run_loop(
             )
             log(reason)
             recorder.save_cycle(c, stage="evaluated", criterion_pct=float("inf"), converged=0)
-            final = c
             break
-        k = min(s.infill_k, s.max_simulations - recorder.n_simulations())
-        idx = select(
-            front.F,
-            k,
-            s.infill_strategy,
-            seed=s.seed + 104729 * c,
-            std=front.std,
-            pool_lcb=front.pool_lcb,
-        )
-        Xc, Fc = candidates(front)
-        log(f"cycle {c}: re-simulating {len(idx)} of {len(Fc)} candidate solutions")
-        Ysim = evaluator(Xc[idx], origin="infill", cycle=c)
-        Ysim, full = (Ysim.Y, Ysim.full) if isinstance(Ysim, Simulated) else (Ysim, np.ones(len(Ysim), bool))
-        ok = np.all(np.isfinite(Ysim), axis=1)
-        P = Fc[idx] if not len(constraints) else model.predict(Xc[idx])[0]  # the objectives as F, then the rest
-        crit = cycle_criterion(P[full], Ysim[full], limits, constraints)
-        converged = bool(ok.any() and crit["criterion_pct"] <= s.criterion_pct)
-        if converged and not r2_accepted((recorder.get_cycle(c) or {}).get("quality"), s.min_cv_r2, c, log):
-            converged = False
-        recorder.save_cycle(
-            c,
-            criterion_pct=crit["criterion_pct"],
-            per_metric_pct=crit["per_metric_pct"],
-            infill_index=idx.tolist(),
-            n_failed=int((~ok).sum()),
-            converged=int(converged),
-            stage="evaluated",
-        )
-        log(
-            f"cycle {c}: criterion {crit['criterion_pct']:.1f} % (threshold {s.criterion_pct:g} %), "
-            f"{int((~ok).sum())} failed"
-        )
-        final = c
+        converged, any_ok = _resimulate(evaluator, recorder, model, front, limits, s, c, constraints, log)
         if converged:
             reason = "criterion met"
             break
-        if not ok.any():
+        if not any_ok:
             reason = f"every re-simulation of cycle {c} failed; see the failure reasons in the run store"
             break
     return {"converged": converged, "final_cycle": final, "reason": reason}
+
+
+def _trained(recorder: Recorder, make_surrogate, assess, c: int, X, Y, log):
+    """Cycle ``c``'s surrogate: the stored one, or one fitted to (X, Y) (weighted by the realisations
+    behind each target), its cross-validated quality stored with it; the reason (a str) if the fit failed."""
+    model = recorder.load_surrogate(c)
+    if model is not None:
+        return model
+    log(f"cycle {c}: training the surrogate on {len(X)} simulations")
+    try:
+        w = recorder.training_weights()  # the realisations behind each target, or None
+        model = make_surrogate().fit(X, Y, weights=w)
+        quality = assess(X, Y, w) if assess else None
+    except SurrogateFitError as exc:  # a study never crashes on a fit: it stops with the reason
+        reason = f"cycle {c}: the surrogate could not be fitted to {len(X)} simulations: {exc}"
+        log(reason)
+        return reason
+    recorder.save_cycle(
+        c, n_train=len(X), surrogate_path=recorder.save_surrogate(c, model), quality=quality, stage="trained"
+    )
+    return model
+
+
+def _front(recorder: Recorder, model, space, limits, s: LoopSettings, c: int, X, Y, constraints: Bounded, log) -> Front:
+    """Cycle ``c``'s front of the surrogate: the stored one, or NSGA-III's (with the optimistic pool
+    when that infill is configured), stored with its hypervolume."""
+    front = recorder.load_front(c)
+    if front is not None:
+        return front
+    log(f"cycle {c}: NSGA-III on the surrogate ({s.population} x {s.generations})")
+    front = optimise_on(model, space, limits, s, c, X_train=X, Y_train=Y, constraints=constraints)
+    if s.infill_strategy == "optimistic":
+        front = front.replace(
+            **optimistic_pool(model, space, limits, s, c, X_train=X, Y_train=Y, constraints=constraints)
+        )
+    hv = hypervolume(front.F, limits)
+    recorder.save_cycle(c, front_path=recorder.save_front(c, front), n_front=len(front.F), hypervolume=hv,
+                        stage="optimised")  # fmt: skip
+    return front
+
+
+def _resimulate(
+    evaluator: Evaluator, recorder: Recorder, model, front: Front, limits, s: LoopSettings, c: int, constraints, log
+) -> tuple[bool, bool]:
+    """Re-simulate cycle ``c``'s infill and judge the paper's criterion on it (on the designs on every
+    realisation when raced), with the R² gate; stores the cycle evaluated. Returns (converged,
+    whether any re-simulation succeeded)."""
+    k = min(s.infill_k, s.max_simulations - recorder.n_simulations())
+    idx = select(front.F, k, s.infill_strategy, seed=s.seed + 104729 * c, std=front.std, pool_lcb=front.pool_lcb)
+    Xc, Fc = candidates(front)
+    log(f"cycle {c}: re-simulating {len(idx)} of {len(Fc)} candidate solutions")
+    Ysim = evaluator(Xc[idx], origin="infill", cycle=c)
+    Ysim, full = (Ysim.Y, Ysim.full) if isinstance(Ysim, Simulated) else (Ysim, np.ones(len(Ysim), bool))
+    ok = np.all(np.isfinite(Ysim), axis=1)
+    n_failed = int((~ok).sum())
+    P = Fc[idx] if not len(constraints) else model.predict(Xc[idx])[0]  # the objectives as F, then the rest
+    crit = cycle_criterion(P[full], Ysim[full], limits, constraints)
+    converged = bool(ok.any() and crit["criterion_pct"] <= s.criterion_pct)
+    if converged and not r2_accepted((recorder.get_cycle(c) or {}).get("quality"), s.min_cv_r2, c, log):
+        converged = False
+    recorder.save_cycle(
+        c,
+        criterion_pct=crit["criterion_pct"],
+        per_metric_pct=crit["per_metric_pct"],
+        infill_index=idx.tolist(),
+        n_failed=n_failed,
+        converged=int(converged),
+        stage="evaluated",
+    )
+    log(f"cycle {c}: criterion {crit['criterion_pct']:.1f} % (threshold {s.criterion_pct:g} %), {n_failed} failed")
+    return converged, bool(ok.any())
 
 
 def cycle_criterion(P: np.ndarray, Ysim: np.ndarray, limits, constraints: Bounded) -> dict:
