@@ -121,32 +121,13 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
     connectors with every contact and damper law replaced by linear springs and dampers (no
     user functions), linearised about the static state.
     """
-    v = sc.vehicle
     table, k, wheel_load = contact_setup(sc)
-    r0 = v.geometry.wheel_radius
     drop = static_drop(table, k, wheel_load)
-
     scont = exu.SystemContainer()
     mbs = scont.AddSystem()
     mbs.AddObject(ObjectGround())
     links = Links()
-    car_specs = sc.cars()  # (name, wind) from the front
-    cars, keep = [], []
-    x0 = 0.0
-    couplings = sc.train.couplings if sc.train is not None else []
-    # the contact's reference is the scenario vehicle's static approach; a car of its own weight
-    # starts lifted onto its own approach, at rest
-    car_loads = [wheel_load if vi is v else static_wheel_load(vi) for vi in sc.vehicles()]  # [N] per car
-    for i, (vi, load_i) in enumerate(zip(sc.vehicles(), car_loads, strict=True)):
-        lift = 0.0 if vi is v else drop - static_drop(table, k, load_i)
-        car = add_car(mbs, vi, drop=drop, x0=x0, frame0=7 * i, lift=lift)
-        add_primary(mbs, car, links)
-        keep += add_secondary(mbs, car, links, damper_mass=sc.solver.damper_mass, drop=drop, floor=floor, lift=lift)
-        if i > 0:
-            keep += add_coupling(mbs, couplings[i - 1], cars[-1], car, links)
-        cars.append(car)
-        if i < len(couplings):
-            x0 -= couplings[i].centre_distance
+    cars, keep, car_loads = _add_cars(mbs, sc, links, table, k, wheel_load, drop, floor)
     wheelsets = [w for car in cars for w in car.wheelsets]
     ws_nodes = [n for _, n in wheelsets]
     ws_x = np.concatenate([car.ws_x for car in cars])
@@ -154,11 +135,10 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
     rails = RailInputs.zeros(len(ws_nodes), sc.speed)
     motion = reference_motion(sc)
     driveline = Driveline(mbs, sc, cars, len(ws_nodes), motion, floor=floor)
-    spin_nodes = driveline.nodes
     if floor:
-        add_linear_contact(mbs, wheelsets, ws_x, r0, table, k, wheel_load, drop)
+        add_linear_contact(mbs, wheelsets, ws_x, sc.vehicle.geometry.wheel_radius, table, k, wheel_load, drop)
     else:
-        keep += add_contact(mbs, ws_nodes, table, k, drop, rails, spin=spin_nodes)
+        keep += add_contact(mbs, ws_nodes, table, k, drop, rails, spin=driveline.nodes)
 
     # --- track irregularity and layout along the route
     route_x0 = ws_x - ws_x.min()
@@ -173,20 +153,7 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
     )
     curve_spec = sc.track.layout.for_speed(sc.speed) if sc.track.layout is not None else None
     layout = layout_geometry(curve_spec, length, start=float(route_x0.max()))
-    car_winds = [w for _, w in car_specs]
-    gust_starts = []
-    for car, w in zip(cars, car_winds, strict=True):
-        cb_route0 = car.frames[0].x - float(ws_x.min())  # route position of the car-body centre at t = 0 [m]
-        gust = w.history
-        gust_starts.append(
-            None
-            if gust.start_position is None
-            else motion.time_at(gust.start_position + route_x0.max() - cb_route0, sc.solver.end_time)
-        )
-    cb_route = [car.frames[0].x - float(ws_x.min()) for car in cars]  # each car body's route position at t = 0 [m]
-    turbulence = turbulent_gusts(car_winds, [cb_route[0] - x for x in cb_route], sc)  # one field, cars behind the head
-    wind = WindLoads(mbs, cars, car_winds, gust_starts, turbulence)
-    wind.hold_when_steady(motion.constant, layout.straight)
+    wind = _wind_loads(mbs, sc, cars, ws_x, motion, layout)
     frames = [f for car in cars for f in car.frames]
     ws_frames = np.array([car.frame_index("wheelset", i) for car in cars for i in range(4)])
     cb_frames = [car.frame_index("carbody") for car in cars]
@@ -195,23 +162,6 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
         if not layout.straight
         else None
     )
-
-    # --- sensors (every step; post-processing resamples)
-    ot = exu.OutputVariableType
-
-    def node_sensor(node: int, kind) -> int:
-        return mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True, outputVariableType=kind))
-
-    sensors: dict[str, list[int]] = {"ws_q": [], "ws_v": []}
-    for node in ws_nodes:  # interleaved, as the sensors were always numbered
-        sensors["ws_q"].append(node_sensor(node, ot.Coordinates))
-        sensors["ws_v"].append(node_sensor(node, ot.Coordinates_t))
-    sensors["spin_v"] = [node_sensor(n, ot.Coordinates_t) for n in spin_nodes]
-    sensors["cb_q"] = [node_sensor(car.carbody[1], ot.Coordinates) for car in cars]
-    sensors["cb_a"] = [node_sensor(car.carbody[1], ot.Coordinates_tt) for car in cars]
-    sensors["bg_q"] = [node_sensor(b[1], ot.Coordinates) for car in cars for b in car.bogies]
-    sensors["bg_a"] = [node_sensor(b[1], ot.Coordinates_tt) for car in cars for b in car.bogies]
-
     built = Built(
         mbs=mbs,
         sc=scont,
@@ -228,18 +178,97 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
         ws_nodes=ws_nodes,
         carbody_node=cars[0].carbody[1],
         bogie_nodes=[n for car in cars for _, n in car.bogies],
-        car_names=[name for name, _ in car_specs],
-        sensors=sensors,
+        car_names=[name for name, _ in sc.cars()],
+        sensors=_add_sensors(mbs, cars, ws_nodes, driveline.nodes),
         motion=motion,
-        spin_nodes=spin_nodes,
+        spin_nodes=driveline.nodes,
         keep_alive=keep,
     )
+    prestep = _prestep(built, rails, driveline, curve, wind, len(cars))
+    mbs.SetPreStepUserFunction(prestep)
+    built.keep_alive.append(prestep)
+    mbs.Assemble()
+    prestep(mbs, 0.0)
+    return built
+
+
+def _add_cars(mbs, sc: Scenario, links: Links, table, k, wheel_load: float, drop: float, floor: bool):
+    """Every car from the front with its primary and secondary suspension and the couplings between
+    them; returns the cars, the objects to keep alive and each car's static wheel load [N]. The
+    contact's reference is the scenario vehicle's static approach; a car of its own weight starts
+    lifted onto its own approach, at rest."""
+    v = sc.vehicle
+    couplings = sc.train.couplings if sc.train is not None else []
+    car_loads = [wheel_load if vi is v else static_wheel_load(vi) for vi in sc.vehicles()]  # [N] per car
+    cars, keep, x0 = [], [], 0.0
+    for i, (vi, load_i) in enumerate(zip(sc.vehicles(), car_loads, strict=True)):
+        lift = 0.0 if vi is v else drop - static_drop(table, k, load_i)
+        car = add_car(mbs, vi, drop=drop, x0=x0, frame0=7 * i, lift=lift)
+        add_primary(mbs, car, links)
+        keep += add_secondary(mbs, car, links, damper_mass=sc.solver.damper_mass, drop=drop, floor=floor, lift=lift)
+        if i > 0:
+            keep += add_coupling(mbs, couplings[i - 1], cars[-1], car, links)
+        cars.append(car)
+        if i < len(couplings):
+            x0 -= couplings[i].centre_distance
+    return cars, keep, car_loads
+
+
+def _wind_loads(mbs, sc: Scenario, cars, ws_x: np.ndarray, motion, layout) -> WindLoads:
+    """Each car's aerodynamic loads: its wind, a gust timed by track position when it says so, and
+    the turbulent field's gust at the car's place in the train."""
+    car_winds = [w for _, w in sc.cars()]
+    route_x0_max = float(ws_x.max() - ws_x.min())
+    cb_route = [car.frames[0].x - float(ws_x.min()) for car in cars]  # each car body's route position at t = 0 [m]
+    gust_starts = [
+        None
+        if w.history.start_position is None
+        else motion.time_at(w.history.start_position + route_x0_max - x, sc.solver.end_time)
+        for w, x in zip(car_winds, cb_route, strict=True)
+    ]
+    turbulence = turbulent_gusts(car_winds, [cb_route[0] - x for x in cb_route], sc)  # one field, cars behind the head
+    wind = WindLoads(mbs, cars, car_winds, gust_starts, turbulence)
+    wind.hold_when_steady(motion.constant, layout.straight)
+    return wind
+
+
+def _add_sensors(mbs, cars, ws_nodes: list[int], spin_nodes: list[int]) -> dict[str, list[int]]:
+    """The sensors the post-processing reads (every step; it resamples): wheelset coordinates and
+    velocities, spins, car-body and bogie-frame coordinates and accelerations."""
+    ot = exu.OutputVariableType
+
+    def node_sensor(node: int, kind) -> int:
+        return mbs.AddSensor(SensorNode(nodeNumber=node, storeInternal=True, outputVariableType=kind))
+
+    sensors: dict[str, list[int]] = {"ws_q": [], "ws_v": []}
+    for node in ws_nodes:  # interleaved, as the sensors were always numbered
+        sensors["ws_q"].append(node_sensor(node, ot.Coordinates))
+        sensors["ws_v"].append(node_sensor(node, ot.Coordinates_t))
+    sensors["spin_v"] = [node_sensor(n, ot.Coordinates_t) for n in spin_nodes]
+    sensors["cb_q"] = [node_sensor(car.carbody[1], ot.Coordinates) for car in cars]
+    sensors["cb_a"] = [node_sensor(car.carbody[1], ot.Coordinates_tt) for car in cars]
+    sensors["bg_q"] = [node_sensor(b[1], ot.Coordinates) for car in cars for b in car.bogies]
+    sensors["bg_a"] = [node_sensor(b[1], ot.Coordinates_tt) for car in cars for b in car.bogies]
+    return sensors
+
+
+def _prestep(built: Built, rails: RailInputs, driveline, curve, wind: WindLoads, n_cars: int):
+    """The function exudyn calls before every step: the rails and the drive at the step's end, the
+    curve's frames, the stop rules on the last converged state, the wind loads."""
+    sc, irr, route_x0, motion, ws_nodes = (
+        built.scenario,
+        built.irregularity,
+        built.route_x0,
+        built.motion,
+        built.ws_nodes,
+    )
     slowest = float(min(motion.speed(0.0), motion.speed(sc.solver.end_time)))
-    rules = StopRules(sc, table, drop, len(ws_nodes), car_names=built.car_names, speed=slowest)
+    rules = StopRules(sc, built.table, built.drop, len(ws_nodes), car_names=built.car_names, speed=slowest)
     current, start_of_step = exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep
     ws_index: list[np.ndarray] = []
     rails_time = [None]  # the time rails.now was last set for [s]
-    no_turn = [0.0] * len(cars)
+    no_turn = [0.0] * n_cars
+    layout = built.layout
 
     def prestep(mbs, t):
         # the state read here is the last converged one, at the start of the step that ends at t:
@@ -270,11 +299,7 @@ def build(sc: Scenario, *, floor: bool = False) -> Built:
         wind.step(mbs, t, speed, headings)
         return True
 
-    mbs.SetPreStepUserFunction(prestep)
-    built.keep_alive.append(prestep)
-    mbs.Assemble()
-    prestep(mbs, 0.0)
-    return built
+    return prestep
 
 
 def solver_settings(sc: Scenario) -> exu.SimulationSettings:
