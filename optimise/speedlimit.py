@@ -132,7 +132,13 @@ def _realisations(robust: RobustSpec | None) -> dict:
     """What a search's answer says about the track realisations it was judged on."""
     if robust is None:
         return {"realisations": None}
-    return {"realisations": {"track_seeds": list(robust.track_seeds), "aggregate": robust.aggregate}}
+    return {
+        "realisations": {
+            "track_seeds": list(robust.track_seeds),
+            "aggregate": robust.aggregate,
+            "sources": list(robust.sources),
+        }
+    }
 
 
 def bootstrap_band(
@@ -174,6 +180,22 @@ def bootstrap_band(
     return float(np.quantile(answers, q)), float(np.quantile(answers, 1.0 - q))
 
 
+def _source_robusts(sc: Scenario, robust: RobustSpec | None, split: bool) -> dict[str, RobustSpec]:
+    """For a band split into its parts: the realisations with one random source drawn at a time
+    (the track irregularity, the turbulent gusts, the stated aerodynamic uncertainty), the others
+    held as configured; empty unless ``split`` and more than one of the sources is random. A
+    one-at-a-time split: the parts show which input to buy down (a measured track, more wind seeds, a
+    wind-tunnel test); they do not add up to the whole band."""
+    from dataclasses import replace
+
+    from sampling.realisations import random_sources
+
+    if not split or robust is None:
+        return {}
+    have = [x for x in robust.sources if x in random_sources(sc)]
+    return {x: replace(robust, sources=(x,)) for x in have} if len(have) > 1 else {}
+
+
 def _stop_undecided(result: SimResult, criterion: Criterion) -> bool:
     """An ``unloaded`` early stop whose metric does not (yet) break the criterion."""
     if result.status != "unloaded":
@@ -197,10 +219,12 @@ def safe_speed(
     points: int = 2,
     retries: int = 1,
     robust: RobustSpec | None = None,
+    split: bool = False,
 ) -> dict:
     """Highest train speed [m/s] in ``speed_range`` meeting ``criterion`` at natural wind
     ``wind_speed`` [m/s] on curve ``radius`` [m] (None: the track as configured), on the track as
-    configured or judged over ``robust``'s realisations."""
+    configured or judged over ``robust``'s realisations; ``split``: the band also for each random
+    source alone (:func:`_source_robusts`), each by a search of its own."""
     check_wind_model(sc)
     check_realisations(sc, robust)
     lo, hi = speed_range
@@ -210,9 +234,17 @@ def safe_speed(
     evaluate = _evaluator(lambda i, v: with_speed(base, v), design_si or {}, executor, retries, criterion, robust)
     (b,) = bracket_search([Bracket(lo, hi)], evaluate, criterion, tolerance=tolerance, points=points)
     band = bootstrap_band(b, criterion, robust)
+    parts = {}
+    for source, part in _source_robusts(base, robust, split).items():
+        ev = _evaluator(lambda i, v: with_speed(base, v), design_si or {}, executor, retries, criterion, part)
+        (bs,) = bracket_search([Bracket(lo, hi)], ev, criterion, tolerance=tolerance, points=points)
+        pb = bootstrap_band(bs, criterion, part)
+        parts[source] = {"safe_speed_kmh": None if bs.safe is None else bs.safe * 3.6,
+                         "band_kmh": None if pb is None else [pb[0] * 3.6, pb[1] * 3.6]}  # fmt: skip
     return {
         "safe_speed_kmh": None if b.safe is None else b.safe * 3.6,
         "band_kmh": None if band is None else [band[0] * 3.6, band[1] * 3.6],
+        "band_parts": parts or None,
         "unsafe_speed_kmh": None if b.unsafe is None else b.unsafe * 3.6,
         "criterion": str(criterion),
         "metric": criterion.metric,
@@ -237,9 +269,11 @@ def characteristic_wind_curve(
     points: int = 1,
     retries: int = 1,
     robust: RobustSpec | None = None,
+    split: bool = False,
 ) -> dict:
     """Critical natural wind speed [m/s] at each train speed [m/s] (EN 14067-6 characteristic
-    wind curve): the highest wind in ``wind_range`` meeting ``criterion``."""
+    wind curve): the highest wind in ``wind_range`` meeting ``criterion``; ``split``: each point's
+    band also for each random source alone (:func:`_source_robusts`)."""
     check_wind_model(sc)
     check_realisations(sc, robust)
     lo, hi = wind_range
@@ -253,6 +287,11 @@ def characteristic_wind_curve(
     brackets = bracket_search(
         [Bracket(lo, hi) for _ in train_speeds], evaluate, criterion, tolerance=tolerance, points=points
     )
+    parts: dict[str, list] = {}
+    for source, part in _source_robusts(base, robust, split).items():
+        ev = _evaluator(lambda i, w: with_wind(scen[i], w), design_si or {}, executor, retries, criterion, part)
+        bs = bracket_search([Bracket(lo, hi) for _ in train_speeds], ev, criterion, tolerance=tolerance, points=points)
+        parts[source] = [bootstrap_band(x, criterion, part) for x in bs]
     return {
         "criterion": str(criterion),
         "radius_m": None if base.track.layout is None else base.track.layout.radius,
@@ -261,11 +300,12 @@ def characteristic_wind_curve(
                 "train_speed_kmh": v * 3.6,
                 "critical_wind_ms": b.safe,
                 "band_ms": None if (band := bootstrap_band(b, criterion, robust)) is None else list(band),
+                "band_parts_ms": {x: None if p[j] is None else list(p[j]) for x, p in parts.items()} or None,
                 "first_failing_wind_ms": b.unsafe,
                 "evaluations": len(b.evaluations),
                 "runs": b.records("wind_ms"),
             }
-            for v, b in zip(train_speeds, brackets, strict=True)
+            for j, (v, b) in enumerate(zip(train_speeds, brackets, strict=True))
         ],
         "evaluations": sum(len(b.evaluations) for b in brackets),
         **_realisations(robust),

@@ -301,6 +301,22 @@ AggregateOpt = Annotated[
     ),
 ]
 AlphaOpt = Annotated[float, typer.Option(help="the cvar and quantile level α, in (0, 1)")]
+SourcesOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--sources",
+        help="the random inputs each of the --track-seeds draws, comma separated: track (irregularity), wind "
+        "(turbulent gusts), aero (the wind's stated coefficient_uncertainty); default all, the rest as configured",
+    ),
+]
+SplitOpt = Annotated[
+    bool,
+    typer.Option(
+        "--split-band",
+        help="also search with each random source alone (the others as configured) and report each one's band: "
+        "which to buy down (a measured track, more wind seeds, a wind-tunnel test); one search per source more",
+    ),
+]
 
 
 @app.command("safe-speed")
@@ -317,6 +333,8 @@ def safe_speed_cmd(
     track_seeds: SeedsOpt = None,
     aggregate: AggregateOpt = "max",
     alpha: AlphaOpt = 0.8,
+    sources: SourcesOpt = None,
+    split_band: SplitOpt = False,
     sets: SetOpt = None,
     workers: Workers = None,
     scheduler: Scheduler = None,
@@ -337,7 +355,8 @@ def safe_speed_cmd(
         design=design,
         workers=workers,
         scheduler=scheduler,
-        robust=robust_spec(track_seeds, aggregate, alpha),
+        robust=robust_spec(track_seeds, aggregate, alpha, sources),
+        split=split_band,
     )
     _emit(result, as_json, _print_safe_speed)
 
@@ -355,6 +374,9 @@ def _print_safe_speed(r: dict) -> None:
         above = "" if r["unsafe_speed_kmh"] is None else f", fails at {r['unsafe_speed_kmh']:.1f} km/h"
         if r.get("band_kmh"):
             above += f", 90 % band over the seeds {r['band_kmh'][0]:.1f}-{r['band_kmh'][1]:.1f} km/h"
+        for source, part in (r.get("band_parts") or {}).items():
+            band = part["band_kmh"]
+            above += f"; {source} alone: " + ("no band" if band is None else f"{band[0]:.1f}-{band[1]:.1f} km/h")
         typer.echo(
             f"safe speed {r['safe_speed_kmh']:.1f} km/h{above} ({r['criterion']}, wind {r['wind_speed_ms']:g} m/s, "
             f"{where}; {len(r['evaluations'])} points{_on_realisations(r)})"
@@ -370,7 +392,8 @@ def _on_realisations(r: dict) -> str:
     rs = r.get("realisations")
     if rs is None:
         return ", one track realisation"
-    return f" x {len(rs['track_seeds'])} track realisations {rs['track_seeds']}, {rs['aggregate']} over them"
+    drawn = "/".join(rs.get("sources") or ["track"])
+    return f" x {len(rs['track_seeds'])} realisations {rs['track_seeds']} ({drawn}), {rs['aggregate']} over them"
 
 
 @app.command()
@@ -388,6 +411,8 @@ def cwc(
     track_seeds: SeedsOpt = None,
     aggregate: AggregateOpt = "max",
     alpha: AlphaOpt = 0.8,
+    sources: SourcesOpt = None,
+    split_band: SplitOpt = False,
     sets: SetOpt = None,
     workers: Workers = None,
     scheduler: Scheduler = None,
@@ -413,7 +438,8 @@ def cwc(
         design=design,
         workers=workers,
         scheduler=scheduler,
-        robust=robust_spec(track_seeds, aggregate, alpha),
+        robust=robust_spec(track_seeds, aggregate, alpha, sources),
+        split=split_band,
     )
     _emit(result, as_json, _print_cwc)
 
@@ -421,6 +447,11 @@ def cwc(
 def _print_cwc(r: dict) -> None:
     for p in r["points"]:
         w = "below range" if p["critical_wind_ms"] is None else f"{p['critical_wind_ms']:.1f} m/s"
+        if p.get("band_ms"):
+            w += f" (90 % band {p['band_ms'][0]:.1f}-{p['band_ms'][1]:.1f} m/s"
+            for source, band in (p.get("band_parts_ms") or {}).items():
+                w += f"; {source} alone " + ("—" if band is None else f"{band[0]:.1f}-{band[1]:.1f}")
+            w += ")"
         typer.echo(f"  {p['train_speed_kmh']:6.1f} km/h  critical wind {w}")
     typer.echo(f"{r['evaluations']} points{_on_realisations(r)}; plot {r['plot']}")
 

@@ -353,6 +353,39 @@ def _read_yaml(path: Path) -> dict:
     return data
 
 
+AERO_COLUMNS = ("yaw_deg", "side", "lift", "roll", "pitch", "yaw")
+
+
+def _read_aero_table(wind: Any, where: Path) -> None:
+    """A wind's ``aero: {table: file.csv, …}``: the coefficients read from a CSV (columns yaw_deg,
+    side, lift, roll, pitch, yaw; e.g. a wind-tunnel test's), its path relative to ``where``, into
+    the lists the schema takes; the file's name goes into the source."""
+    aero = wind.get("aero") if isinstance(wind, dict) else None
+    if not isinstance(aero, dict) or "table" not in aero:
+        return
+    path = (where / str(aero.pop("table"))).resolve()
+    if not path.is_file():
+        raise ConfigError(f"wind.aero.table: {path}: file not found")
+    import pandas as pd
+
+    try:
+        df = pd.read_csv(path, comment="#")
+    except Exception as exc:  # noqa: BLE001 - any reason the CSV cannot be read
+        raise ConfigError(f"wind.aero.table: {path}: not a readable CSV ({exc})") from None
+    missing = [c for c in AERO_COLUMNS if c not in df.columns]
+    if missing:
+        raise ConfigError(f"wind.aero.table: {path}: columns {missing} missing; give {list(AERO_COLUMNS)}")
+    for c in AERO_COLUMNS:
+        if not pd.api.types.is_numeric_dtype(df[c]) or df[c].isna().any():
+            raise ConfigError(f"wind.aero.table: {path}: column {c!r} must hold a number in every row")
+    for c in AERO_COLUMNS[1:]:
+        if c in aero:
+            raise ConfigError(f"wind.aero: {c} given both inline and in the table {path}; give one")
+        aero[c] = [float(x) for x in df[c]]
+    aero["yaw_angle"] = [f"{float(x)!r} deg" for x in df["yaw_deg"]]
+    aero.setdefault("source", f"coefficients read from {path.name}")
+
+
 def parse_override(text: str) -> tuple[list[str], Any]:
     """``'a.b.c=value'`` -> (['a','b','c'], YAML-parsed value)."""
     if "=" not in text:
@@ -436,18 +469,19 @@ def _expand(path: Path, raw: dict, parsed: list) -> tuple[dict, dict]:
         if isinstance(sec, dict) and isinstance(sec.get(key_path[1]), str):
             inc = (path.parent / sec[key_path[1]]).resolve()
             sub = _read_yaml(inc)
+            if key_path == ("scenario", "wind"):
+                _read_aero_table(sub, inc.parent)
             if "base_dir" in INCLUDES[key_path].model_fields:
                 sub["base_dir"] = str(inc.parent)
             if key_path == ("scenario", "train"):
                 _expand_train_cars(sub, inc)
             sec[key_path[1]] = sub
             sources[key_path] = inc
-        elif (
-            isinstance(sec, dict)
-            and isinstance(sec.get(key_path[1]), dict)
-            and "base_dir" in INCLUDES[key_path].model_fields
-        ):
-            sec[key_path[1]].setdefault("base_dir", str(path.parent))
+        elif isinstance(sec, dict) and isinstance(sec.get(key_path[1]), dict):
+            if key_path == ("scenario", "wind"):
+                _read_aero_table(sec[key_path[1]], path.parent)
+            if "base_dir" in INCLUDES[key_path].model_fields:
+                sec[key_path[1]].setdefault("base_dir", str(path.parent))
     for (p, v), text in parsed:
         if tuple(p) not in INCLUDES:
             _apply_override(data, p, v, text)
@@ -459,7 +493,11 @@ def _expand_train_cars(train: Any, path: Path) -> None:
     cars = train.get("cars") if isinstance(train, dict) else None
     for car in cars if isinstance(cars, list) else []:
         if isinstance(car, dict) and isinstance(car.get("wind"), str):
-            car["wind"] = _read_yaml((path.parent / car["wind"]).resolve())
+            inc = (path.parent / car["wind"]).resolve()
+            car["wind"] = _read_yaml(inc)
+            _read_aero_table(car["wind"], inc.parent)
+        elif isinstance(car, dict) and isinstance(car.get("wind"), dict):
+            _read_aero_table(car["wind"], path.parent)
         if isinstance(car, dict) and isinstance(car.get("vehicle"), str):
             inc = (path.parent / car["vehicle"]).resolve()
             car["vehicle"] = {**_read_yaml(inc), "base_dir": str(inc.parent)}

@@ -50,7 +50,7 @@ def simulate_histories(study: Study, chosen_design: dict[str, float] | None, log
         designs["chosen"] = sp.vector(chosen_design, check_bounds=False)
     sc = study.cases[0][1]
     if study.robust is not None:  # the first training realisation
-        sc = with_track_seed(sc, study.robust.track_seeds[0])
+        sc = with_track_seed(sc, study.robust.track_seeds[0], study.robust.sources)
     done = []
     for name, x in designs.items():
         if load_history(study.store.root, name, x) is not None:

@@ -19,20 +19,26 @@ from .errors import ConfigError
 from .stages import executor_for
 
 
-def robust_spec(track_seeds: str | None, aggregate: str, alpha: float = 0.8) -> RobustSpec | None:
+def robust_spec(
+    track_seeds: str | None, aggregate: str, alpha: float = 0.8, sources: str | None = None
+) -> RobustSpec | None:
     """The searches' realisations from the CLI: ``track_seeds`` "1,2,3" (None: the track as
-    configured) and the aggregate over them (``alpha``: the cvar and quantile level)."""
+    configured), the aggregate over them (``alpha``: the cvar and quantile level) and the random
+    inputs a seed draws (``sources`` "track,wind,aero"; None: all)."""
     if track_seeds is None:
+        if sources is not None:
+            raise ConfigError(f"--sources {sources!r}: give --track-seeds too (the realisations the sources draw)")
         return None
     try:
         seeds = tuple(int(x) for x in track_seeds.split(",") if x.strip())
     except ValueError:
         raise ConfigError(f"--track-seeds: {track_seeds!r} is not a comma-separated list of integers") from None
+    kw = {} if sources is None else {"sources": tuple(x.strip() for x in sources.split(",") if x.strip())}
     try:
-        return RobustSpec(track_seeds=seeds, aggregate=aggregate, alpha=alpha)
+        return RobustSpec(track_seeds=seeds, aggregate=aggregate, alpha=alpha, **kw)
     except RealisationError as exc:  # its message starts with the field it refuses
         field = str(exc).split(" ", 1)[0]
-        option = {"aggregate": "--aggregate", "alpha": "--alpha"}.get(field, "--track-seeds")
+        option = {"aggregate": "--aggregate", "alpha": "--alpha", "sources": "--sources"}.get(field, "--track-seeds")
         raise ConfigError(f"{option}: {exc}") from None
 
 
@@ -56,9 +62,10 @@ def run_safe_speed(
     workers: int | None = None,
     scheduler: str | None = None,
     robust: RobustSpec | None = None,
+    split: bool = False,
 ) -> dict:
     """Highest train speed [km/h] meeting ``metric`` ≤ ``limit`` at the given wind and radius
-    (judged over ``robust``'s track realisations, if given)."""
+    (judged over ``robust``'s track realisations, if given; ``split``: the band per random source too)."""
     sc, design_si, ex = _setup(loaded, design, workers, scheduler)
     try:
         return safe_speed(
@@ -72,6 +79,7 @@ def run_safe_speed(
             design_si=design_si,
             points=max(1, getattr(ex, "workers", 2)),
             robust=robust,
+            split=split,
         )
     finally:
         getattr(ex, "close", lambda: None)()
@@ -91,9 +99,11 @@ def run_cwc(
     workers: int | None = None,
     scheduler: str | None = None,
     robust: RobustSpec | None = None,
+    split: bool = False,
 ) -> dict:
     """Characteristic wind curve: critical natural wind [m/s] per train speed [km/h] (judged over
-    ``robust``'s track realisations, if given); writes cwc.json, cwc.csv and cwc.png to ``out_dir``."""
+    ``robust``'s track realisations, if given; ``split``: each band per random source too); writes
+    cwc.json, cwc.csv and cwc.png to ``out_dir``."""
     sc, design_si, ex = _setup(loaded, design, workers, scheduler)
     try:
         res = characteristic_wind_curve(
@@ -106,6 +116,7 @@ def run_cwc(
             executor=ex,
             design_si=design_si,
             robust=robust,
+            split=split,
         )
     finally:
         getattr(ex, "close", lambda: None)()

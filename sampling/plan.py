@@ -31,7 +31,7 @@ from sim.params import Scenario
 from sim.result import SimResult
 
 from .cases import cases_hash, combine
-from .realisations import Fidelity, RobustSpec, aggregate, with_track_seed
+from .realisations import SOURCES, Fidelity, RobustSpec, aggregate, with_track_seed
 
 
 class PlanError(InputError):
@@ -82,7 +82,7 @@ class EvaluationPlan:
         if any(s is not None for s in self.seeds):
             for name, sc in self.cases:  # the one check that a track has random realisations
                 try:
-                    with_track_seed(sc, 0)
+                    with_track_seed(sc, 0, self.sources)
                 except ValueError as exc:
                     case = f" (load case {name!r})" if len(self.cases) > 1 else ""
                     raise PlanError(f"track seeds {list(self.seeds)}{case}: {exc}") from None
@@ -108,10 +108,15 @@ class EvaluationPlan:
         limit = dict(self.case_seeds)
         return [(name, sc) for name, sc in self.cases if j < limit.get(name, len(self.seeds))]
 
+    @property
+    def sources(self) -> tuple[str, ...]:
+        """The random inputs a realisation seed draws (the robust settings', default all)."""
+        return self.robust.sources if self.robust is not None else SOURCES
+
     def runs(self) -> list[Run]:
         """Every run of a design, realisation-major, the cases in order within each realisation."""
         return [
-            Run(name, seed, sc if seed is None else with_track_seed(sc, seed))
+            Run(name, seed, sc if seed is None else with_track_seed(sc, seed, self.sources))
             for j, seed in enumerate(self.seeds)
             for name, sc in self._cases_on(j)
         ]

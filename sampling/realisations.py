@@ -35,6 +35,7 @@ from sim.result import SimResult
 from .cases import combined_skeleton, metric_of
 
 AGGREGATES = ("mean", "max", "mean_plus_k_sigma", "cvar", "quantile")
+SOURCES = ("track", "wind", "aero")  # track irregularity, turbulent gusts, stated aerodynamic uncertainty
 
 
 class RealisationError(InputError):
@@ -57,6 +58,7 @@ class RobustSpec:
     # the best keep_fraction of the one before; initial_seeds k is the same as rungs (k, all)
     infill_rungs: tuple[int, ...] | None = None  # the loop's re-simulations raced the same way (e.g. 1, 3)
     screening_fidelity: Fidelity | None = None  # the rungs before the last at a coarser solver step (cheaper)
+    sources: tuple[str, ...] = SOURCES  # the random inputs a realisation seed draws; the others stay as configured
 
     def __post_init__(self):
         if not self.track_seeds:
@@ -84,6 +86,9 @@ class RobustSpec:
                     f"initial_seeds with aggregate {self.aggregate!r}: a design on fewer realisations estimates "
                     "the mean without bias, not a max, mean + k sigma or CVaR; use aggregate: mean"
                 )
+        bad = [x for x in self.sources if x not in SOURCES]
+        if bad or not self.sources or len(set(self.sources)) != len(self.sources):
+            raise RealisationError(f"sources {list(self.sources)}: give one or more of {list(SOURCES)}, each once")
         if not 0.0 < self.keep_fraction <= 1.0:
             raise RealisationError(f"keep_fraction must lie in (0, 1], got {self.keep_fraction:g}")
         if self.rungs is not None and self.initial_seeds is not None:
@@ -150,27 +155,46 @@ class Fidelity:
         return sc.model_copy(update={"solver": sc.solver.model_copy(update={"step": self.step})})
 
 
-def with_track_seed(sc: Scenario, seed: int) -> Scenario:
-    """The scenario on realisation ``seed`` of its random inputs: the track irregularity (kind
-    spectrum) and a turbulent wind (each car's wind history, kind turbulent), both drawn from the
-    same seed (common random numbers: realisation k is the same track and the same gusts for every
-    design). A scenario without either has no realisations."""
+def random_sources(sc: Scenario) -> tuple[str, ...]:
+    """The scenario's inputs with random realisations, among :data:`SOURCES`."""
+    winds = sc.winds()
+    have = {
+        "track": isinstance(sc.track.irregularity, SpectrumIrregularity),
+        "wind": any(w.history.kind == "turbulent" for w in winds),
+        "aero": any(w.coefficient_uncertainty is not None for w in winds),
+    }
+    return tuple(x for x in SOURCES if have[x])
+
+
+def with_track_seed(sc: Scenario, seed: int, sources: tuple[str, ...] = SOURCES) -> Scenario:
+    """The scenario on realisation ``seed`` of its random inputs among ``sources``: the track
+    irregularity (kind spectrum), a turbulent wind (every car's gusts, one field) and a stated
+    aerodynamic uncertainty (every car's coefficient factors), each drawn from the same seed from
+    a stream of its own (common random numbers: realisation k is the same track, gusts and
+    coefficients for every design); an input not among ``sources`` stays as configured. A scenario
+    with none of them random has no realisations."""
     irr = sc.track.irregularity
-    turbulent = any(w.history.kind == "turbulent" for w in sc.winds())
-    if not isinstance(irr, SpectrumIrregularity) and not turbulent:
+    random = random_sources(sc)
+    if not any(x in random for x in sources):
         raise RealisationError(
-            f"track {sc.track.name!r}: irregularity kind {irr.kind!r} has no random realisations and the wind is not "
-            "turbulent; track seeds need irregularity kind: spectrum (or wind.history.kind: turbulent)"
+            f"track {sc.track.name!r}: irregularity kind {irr.kind!r} has no random realisations, the wind is not "
+            "turbulent and states no coefficient uncertainty; track seeds need irregularity kind: spectrum (or "
+            f"wind.history.kind: turbulent, or wind.coefficient_uncertainty) among the sources {list(sources)}"
         )
     update = {}
-    if isinstance(irr, SpectrumIrregularity):
+    if "track" in sources and "track" in random:
         irr = irr.model_copy(update={"seed": int(seed)})  # an int, the field's only constraint
         update["track"] = sc.track.model_copy(update={"irregularity": irr})
 
     def reseeded(w):
-        if w is None or w.history.kind != "turbulent":
+        if w is None:
             return w
-        return w.model_copy(update={"history": w.history.model_copy(update={"seed": int(seed)})})
+        up = {}
+        if "wind" in sources and w.history.kind == "turbulent":
+            up["history"] = w.history.model_copy(update={"seed": int(seed)})
+        if "aero" in sources and w.coefficient_uncertainty is not None:
+            up["coefficient_uncertainty"] = w.coefficient_uncertainty.model_copy(update={"seed": int(seed)})
+        return w.model_copy(update=up) if up else w
 
     update["wind"] = reseeded(sc.wind)
     if sc.train is not None and any(c.wind is not None for c in sc.train.cars):  # a car's own wind, the same field

@@ -351,6 +351,20 @@ class WindHistory(Strict):
     )
 
 
+class CoefficientUncertainty(Strict):
+    """The aerodynamic loads' uncertainty as an ASSUMPTION the user states: a relative standard
+    deviation of each load component (equivalently of its coefficient curve, scaled whole); a
+    realisation ``seed`` draws one normal factor 1 + sd·ξ per component (floored at 0), the same for
+    every car of a train (one aerodynamic model, one error)."""
+
+    side: float = Field(0.0, ge=0, le=1)
+    lift: float = Field(0.0, ge=0, le=1)
+    roll: float = Field(0.0, ge=0, le=1)
+    pitch: float = Field(0.0, ge=0, le=1)
+    yaw: float = Field(0.0, ge=0, le=1)
+    seed: int = Field(0, description="the factors' realisation (a robust realisation seed sets it)")
+
+
 class AeroCoefficients(Strict):
     """Quasi-steady aerodynamic coefficients of the car body against the yaw angle β of the
     relative wind: F = ½ρu²A·C_F(β), M = ½ρu²A·L·C_M(β) (Hosoi & Tanifuji 2012; Jia et al. 2023). Axes x
@@ -410,6 +424,9 @@ class Wind(Strict):
     ramp_time: Time = Field(default="2 s", ge=0)
     scale: float = Field(default=1.0, ge=0)
     history: WindHistory = WindHistory()
+    coefficient_uncertainty: CoefficientUncertainty | None = Field(
+        None, description="ASSUMED relative standard deviations of the load components, drawn per realisation"
+    )
 
     @model_validator(mode="after")
     def _one_model(self):

@@ -19,6 +19,8 @@ here); with a 6 s hold at 30 m/s over a 15 m/s mean it is the gust Jia et al. (2
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from .analytic.formulas import relative_wind
@@ -130,6 +132,24 @@ def aero_loads(
     return f_wind * m * wind.scale, m_wind * mm * wind.scale, beta
 
 
+AERO_STREAM = 0x4145524F  # the coefficient factors' random stream, apart from the track's and the gusts'
+
+
+@lru_cache(maxsize=64)
+def _factors(seed: int, sds: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
+    f = np.maximum(1.0 + np.asarray(sds) * np.random.default_rng([seed, AERO_STREAM]).standard_normal(5), 0.0)
+    return np.array([1.0, f[0], f[1]]), f[2:]
+
+
+def coefficient_factors(wind: Wind) -> tuple[np.ndarray, np.ndarray] | None:
+    """The factors (force (x, side, lift), moment (roll, pitch, yaw)) a wind's stated coefficient
+    uncertainty draws for its seed; None without one."""
+    u = wind.coefficient_uncertainty
+    if u is None:
+        return None
+    return _factors(u.seed, (u.side, u.lift, u.roll, u.pitch, u.yaw))
+
+
 def loads_at(
     wind: Wind,
     t: float,
@@ -145,11 +165,14 @@ def loads_at(
     if wind.aero is None:
         force, moment = steady_loads(wind)
         w = load_factor(wind, t, gust_start=gust_start, turbulence=turbulence)
-        return force * w, moment * w
-    w = wind_speed(wind, t, gust_start=gust_start, turbulence=turbulence)
-    force, moment, _ = aero_loads(wind, w, train_speed, heading=heading, cg_height=cg_height)
-    r = float(ramp(t, wind.ramp_time))
-    return force * r, moment * r
+        force, moment = force * w, moment * w
+    else:
+        w = wind_speed(wind, t, gust_start=gust_start, turbulence=turbulence)
+        force, moment, _ = aero_loads(wind, w, train_speed, heading=heading, cg_height=cg_height)
+        r = float(ramp(t, wind.ramp_time))
+        force, moment = force * r, moment * r
+    f = coefficient_factors(wind)
+    return (force, moment) if f is None else (force * f[0], moment * f[1])
 
 
 def describe(wind: Wind, train_speed: float) -> str:

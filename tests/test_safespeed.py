@@ -293,7 +293,7 @@ def test_a_characteristic_wind_curve_over_realisations_says_which_it_was_judged_
     crit = Criterion("en14067_unloading", 0.9)
     res = characteristic_wind_curve(aero, crit, train_speeds=[50.0], radius=None, wind_range=(10.0, 20.0),
                                     tolerance=5.0, executor=_SeedExecutor(), robust=spec)  # fmt: skip
-    assert res["realisations"] == {"track_seeds": [1, 2], "aggregate": "max"}
+    assert res["realisations"] == {"track_seeds": [1, 2], "aggregate": "max", "sources": ["track", "wind", "aero"]}
     (point,) = res["points"]
     assert point["first_failing_wind_ms"] is None and point["critical_wind_ms"] == 20.0
     assert all(set(e["realisations"]) == {"1", "2"} for e in point["runs"])
@@ -332,3 +332,49 @@ def test_the_bootstrap_band_spans_the_seeds_scatter_and_collapses_without_it():
     b, band = search([14.0] * 5)
     assert b.safe == pytest.approx(14.0, abs=0.2) and band == (b.safe, b.safe)
     assert bootstrap_band(b, crit, None) is None
+
+
+class _SourceExecutor:
+    """Runs nothing: each task's unloading is (w / 20 m/s) × (1 + 0.1 (track seed mod 5 − 2)) × the
+    wind's side-force factor for its coefficient seed; records (track seed, coefficient seed)."""
+
+    def __init__(self):
+        self.calls = []
+
+    def run(self, fn, queue):
+        from sim.wind import coefficient_factors
+
+        for tid, (sc, _design) in queue:
+            track, aero = sc.track.irregularity.seed, sc.wind.coefficient_uncertainty.seed
+            self.calls.append((track, aero))
+            value = sc.wind.history.mean_speed / 20.0 * (1 + 0.1 * (track % 5 - 2)) * coefficient_factors(sc.wind)[0][1]
+            yield tid, {"kind": "result", "value": SimResult("ok", metrics={"en14067_unloading": value})}
+
+
+def test_a_split_band_searches_each_random_source_alone_and_holds_the_others_as_configured():
+    """--split-band on a scenario whose track and stated coefficient uncertainty are both random:
+    one search per source more, each drawing only its own source from the seeds (the other at its
+    configured seed); with the coefficients' σ zero their band collapses to a point while the
+    track's spans its scatter."""
+    from optimise.speedlimit import characteristic_wind_curve
+    from sampling.realisations import RobustSpec
+
+    crit = Criterion("en14067_unloading", 0.9)
+    spec = RobustSpec(track_seeds=(1, 2, 3, 4, 5), aggregate="quantile", alpha=0.8)
+    for sd, collapses in ((0.0, True), (0.3, False)):
+        sc = scenario("scenario.wind=loads/crh380a_aero_assumed.yaml",
+                      f"scenario.wind.coefficient_uncertainty={{side: {sd}}}")  # fmt: skip
+        ex = _SourceExecutor()
+        res = characteristic_wind_curve(sc, crit, train_speeds=[50.0], radius=None, wind_range=(10.0, 30.0),
+                                        tolerance=0.2, executor=ex, robust=spec, split=True)  # fmt: skip
+        (point,) = res["points"]
+        parts = point["band_parts_ms"]
+        assert set(parts) == {"track", "aero"}
+        track_seed = sc.track.irregularity.seed
+        # the whole band draws both from seed k; the track alone k and the coefficients' configured 0;
+        # the coefficients alone k and the track's configured seed
+        assert all(t == a or a == 0 or t == track_seed for t, a in ex.calls)
+        assert any(a == 0 and t != track_seed for t, a in ex.calls)  # the track alone
+        assert any(t == track_seed and a not in (0, t) for t, a in ex.calls)  # the coefficients alone
+        assert parts["track"][1] - parts["track"][0] > 1.0
+        assert (parts["aero"][0] == parts["aero"][1]) is collapses

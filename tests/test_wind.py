@@ -291,3 +291,39 @@ def test_a_realisation_seed_draws_the_track_and_the_gusts_together():
     assert with_track_seed(smooth, 6).wind.history.seed == 6
     with pytest.raises(RealisationError, match="not turbulent"):
         with_track_seed(scenario("scenario.track=tracks/straight_smooth.yaml"), 6)
+
+
+def test_coefficients_read_from_a_csv_are_the_tables_own():
+    """A wind-tunnel CSV (yaw_deg, side, lift, roll, pitch, yaw) gives the same coefficients as the
+    YAML lists it was written from; a CSV without a column is refused, naming the column."""
+    from pipeline.config import load
+    from pipeline.errors import ConfigError
+
+    a = load(CONFIGS / "quick.yaml", ["scenario.wind=loads/crh380a_aero_assumed.yaml"]).experiment.scenario.wind.aero
+    b = load(CONFIGS / "quick.yaml", ["scenario.wind=loads/crh380a_aero_from_csv.yaml"]).experiment.scenario.wind.aero
+    for k in ("side", "lift", "roll", "pitch", "yaw"):
+        assert getattr(b, k) == getattr(a, k)
+    assert b.yaw_angle == pytest.approx(a.yaw_angle, rel=1e-12) and "crh380a_aero_assumed.csv" in b.source
+    with pytest.raises(ConfigError, match=r"columns \['pitch'\] missing"):
+        wind = "{name: w, source: s, aero: {table: ../tests/data/aero_no_pitch.csv, reference_area: 10 m^2, "
+        load(CONFIGS / "quick.yaml", [f"scenario.wind={wind}reference_length: 3 m}}}}"])
+
+
+def test_a_stated_coefficient_uncertainty_draws_factors_of_its_size_per_realisation():
+    """coefficient_uncertainty (relative σ per load component): over 4000 seeds each factor has mean
+    1 and the stated σ (within 4 standard errors); zero σ leaves the loads bit for bit; a realisation
+    seed draws the factors only when 'aero' is among its sources, the track seed then untouched."""
+    from sampling.realisations import RobustSpec, with_track_seed
+    from sim.wind import coefficient_factors, loads_at
+
+    sc = scenario("scenario.wind.coefficient_uncertainty={side: 0.1, lift: 0.2, roll: 0.15, pitch: 0, yaw: 0.05}")
+    f = np.array([np.concatenate(coefficient_factors(with_track_seed(sc, s).wind)) for s in range(4000)])
+    sd = np.array([0.0, 0.1, 0.2, 0.15, 0.0, 0.05])  # x, side, lift | roll, pitch, yaw
+    assert np.all(np.abs(f.mean(axis=0) - 1.0) <= 4 * sd / np.sqrt(4000) + 1e-12)
+    assert f.std(axis=0, ddof=1) == pytest.approx(sd, rel=0.05, abs=1e-12)
+    plain, zero = scenario(), scenario("scenario.wind.coefficient_uncertainty={}")
+    for t in (1.0, 3.0):
+        assert [x.tolist() for x in loads_at(zero.wind, t)] == [x.tolist() for x in loads_at(plain.wind, t)]
+    only = with_track_seed(sc, 7, RobustSpec(track_seeds=(1,), sources=("aero",)).sources)
+    assert only.wind.coefficient_uncertainty.seed == 7 and only.track.irregularity.seed == sc.track.irregularity.seed
+    assert with_track_seed(sc, 7, ("track",)).wind.coefficient_uncertainty.seed == 0
