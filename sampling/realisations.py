@@ -75,6 +75,12 @@ class RobustSpec:
             raise RealisationError(f"k must be >= 0, got {self.k:g}")
         if not 0.0 < self.alpha < 1.0:
             raise RealisationError(f"alpha must lie in (0, 1), got {self.alpha:g}")
+        need = math.ceil(1.0 / (1.0 - self.alpha) - 1e-9)
+        if self.aggregate == "quantile" and len(self.track_seeds) < need:
+            raise RealisationError(
+                f"track_seeds: {len(self.track_seeds)} realisations cannot estimate the {self.aggregate} at alpha "
+                f"{self.alpha:g} (an exceedance probability of {1 - self.alpha:.3g}); give at least {need}"
+            )
         if self.initial_seeds is not None:
             if not 1 <= self.initial_seeds < len(self.track_seeds):
                 raise RealisationError(

@@ -77,6 +77,12 @@ def test_paired_difference_matches_a_t_interval_and_says_the_verdict():
         ("robust.initial_seeds=2", "initial_seeds 2: give at least 1 and fewer than the 2 track_seeds"),
         ("robust.keep_fraction=0", r"keep_fraction must lie in \(0, 1\]"),
         ("robust={track_seeds: [1, 2], initial_seeds: 1, aggregate: max}", "estimates the mean without bias"),
+        (
+            "robust={track_seeds: [1, 2, 3, 4], aggregate: quantile, alpha: 0.8}",
+            r"4 realisations cannot estimate the quantile at alpha 0.8 \(an exceedance probability of 0.2\); give at "
+            "least 5",
+        ),
+        ("robust.sources=[track, gusts]", r"sources \['track', 'gusts'\]: give one or more of"),
         ("robust.rungs=[2, 1]", r"rungs \[2, 1\]: give the realisations of each rung, at least two, increasing"),
         ("robust.rungs=[1]", r"rungs \[1\]: give the realisations of each rung, at least two"),
         ("robust.rungs=[0, 2]", r"rungs \[0, 2\]: .* from >= 1 to the 2 track_seeds"),
