@@ -61,11 +61,9 @@ def compare(
     damping_ratio: float = 0.1,
     train_speed_kmh: float = 200.0,
 ) -> dict:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    """Kim's 2-D quarter-model unloading against the full multibody vehicle's: in steady wind over
+    ``speeds`` [m/s], and in harmonic wind ``mean_wind`` ± ``fluctuation`` [m/s] over ``frequencies``
+    [Hz]; writes the figure and the JSON to ``out``."""
     v2 = load_vehicle2d(vehicle2d)
     q, a = v2.model(), v2.aerodynamics
 
@@ -78,52 +76,56 @@ def compare(
         kim = static_unloading(q, a.quarter_share * F)["unloading_ratio"]
         t, ratio = _multibody(config, F, F * q.d, history=None, end=4.0, speed_kmh=train_speed_kmh)
         rows_w.append({"wind_speed_m_s": w, "kim": kim, "multibody": float(ratio[t > 2.5].mean())})
-    fn = natural_frequencies(q)["lateral_hz"]
-    rows_f = []
-    ref = 15.0
-    for f in frequencies:
-        Pt, Fw = (
-            a.quarter_share * full_force(mean_wind),
-            a.quarter_share * (full_force(mean_wind + fluctuation) - full_force(mean_wind)),
-        )
-        kim = harmonic_unloading(q, Pt, Fw, f, damping_ratio)["unloading_ratio"]
-        F_ref = full_force(ref)
-        hist = (
-            f"{{kind: harmonic, reference_speed: {ref} m/s, mean_speed: {mean_wind} m/s, "
-            f"amplitude: {fluctuation} m/s, frequency: {f} Hz}}"
-        )
-        t, ratio = _multibody(
-            config, F_ref, F_ref * q.d, history=hist, end=1.0 + max(6.0, 4.0 / f), speed_kmh=train_speed_kmh
-        )
-        from scipy.signal import butter, sosfiltfilt
-
-        sos = butter(2, 2.0, fs=1.0 / np.median(np.diff(t)), output="sos")
-        smooth = sosfiltfilt(sos, ratio)
-        rows_f.append({"frequency_hz": f, "kim": kim, "multibody": float(smooth[t > t[-1] - 3.0 / f].max())})
+    rows_f = [
+        _harmonic_row(config, q, a, full_force, f, mean_wind, fluctuation, damping_ratio, train_speed_kmh)
+        for f in frequencies
+    ]
     out.mkdir(parents=True, exist_ok=True)
-    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
-    ax[0].plot([r["wind_speed_m_s"] for r in rows_w], [r["kim"] for r in rows_w], "o-", label="Kim 2-D quarter model")
-    ax[0].plot(
-        [r["wind_speed_m_s"] for r in rows_w],
-        [r["multibody"] for r in rows_w],
-        "s--",
-        label="exudyn full vehicle (steady mean)",
+    plot = _plot(rows_w, rows_f, natural_frequencies(q)["lateral_hz"], mean_wind, fluctuation, damping_ratio, out)
+    result = {"wind_speed": rows_w, "wind_frequency": rows_f, "train_speed_kmh": train_speed_kmh, "plot": str(plot)}
+    (out / "unloading_analytic_vs_exudyn.json").write_text(json.dumps(result, indent=2))
+    return result
+
+
+def _harmonic_row(config, q, a, full_force, f, mean_wind, fluctuation, damping_ratio, train_speed_kmh) -> dict:
+    """Kim's 1-DOF amplification against the multibody vehicle's peak unloading (2 Hz low-pass) in a
+    harmonic wind of frequency ``f`` [Hz]."""
+    from scipy.signal import butter, sosfiltfilt
+
+    Pt = a.quarter_share * full_force(mean_wind)
+    Fw = a.quarter_share * (full_force(mean_wind + fluctuation) - full_force(mean_wind))
+    kim = harmonic_unloading(q, Pt, Fw, f, damping_ratio)["unloading_ratio"]
+    ref = 15.0
+    F_ref = full_force(ref)
+    hist = (
+        f"{{kind: harmonic, reference_speed: {ref} m/s, mean_speed: {mean_wind} m/s, "
+        f"amplitude: {fluctuation} m/s, frequency: {f} Hz}}"
     )
+    t, ratio = _multibody(
+        config, F_ref, F_ref * q.d, history=hist, end=1.0 + max(6.0, 4.0 / f), speed_kmh=train_speed_kmh
+    )
+    sos = butter(2, 2.0, fs=1.0 / np.median(np.diff(t)), output="sos")
+    smooth = sosfiltfilt(sos, ratio)
+    return {"frequency_hz": f, "kim": kim, "multibody": float(smooth[t > t[-1] - 3.0 / f].max())}
+
+
+def _plot(rows_w, rows_f, fn: float, mean_wind, fluctuation, damping_ratio, out: Path) -> Path:
+    """The comparison's figure: steady wind (left), harmonic wind against frequency (right)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    w = [r["wind_speed_m_s"] for r in rows_w]
+    ax[0].plot(w, [r["kim"] for r in rows_w], "o-", label="Kim 2-D quarter model")
+    ax[0].plot(w, [r["multibody"] for r in rows_w], "s--", label="exudyn full vehicle (steady mean)")
     ax[0].set_xlabel("wind speed w [m/s]")
     ax[0].set_ylabel("wheel unloading ratio ΔQ/Q0 [-]")
     ax[0].set_title("steady wind, straight track")
-    ax[1].plot(
-        [r["frequency_hz"] for r in rows_f],
-        [r["kim"] for r in rows_f],
-        "o-",
-        label=f"Kim, 1-DOF amplification, ζ = {damping_ratio:g}",
-    )
-    ax[1].plot(
-        [r["frequency_hz"] for r in rows_f],
-        [r["multibody"] for r in rows_f],
-        "s--",
-        label="exudyn full vehicle (peak, 2 Hz low-pass)",
-    )
+    f = [r["frequency_hz"] for r in rows_f]
+    ax[1].plot(f, [r["kim"] for r in rows_f], "o-", label=f"Kim, 1-DOF amplification, ζ = {damping_ratio:g}")
+    ax[1].plot(f, [r["multibody"] for r in rows_f], "s--", label="exudyn full vehicle (peak, 2 Hz low-pass)")
     ax[1].axvline(fn, color="grey", ls=":", label=f"Kim lateral frequency {fn:.2f} Hz")
     ax[1].set_xlabel("wind frequency [Hz]")
     ax[1].set_ylabel("peak wheel unloading ratio ΔQ/Q0 [-]")
@@ -132,13 +134,7 @@ def compare(
         x.grid(alpha=0.3)
         x.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "unloading_analytic_vs_exudyn.png", dpi=110)
+    path = out / "unloading_analytic_vs_exudyn.png"
+    fig.savefig(path, dpi=110)
     plt.close(fig)
-    result = {
-        "wind_speed": rows_w,
-        "wind_frequency": rows_f,
-        "train_speed_kmh": train_speed_kmh,
-        "plot": str(out / "unloading_analytic_vs_exudyn.png"),
-    }
-    (out / "unloading_analytic_vs_exudyn.json").write_text(json.dumps(result, indent=2))
-    return result
+    return path
