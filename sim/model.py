@@ -302,6 +302,16 @@ def _prestep(built: Built, rails: RailInputs, driveline, curve, wind: WindLoads,
     return prestep
 
 
+def release(built: Built) -> None:
+    """Free a built system once its results are read: exudyn's C++ system holds the Python user
+    functions (pre-step, contact, laws) and they hold the system, a cycle Python's garbage collector
+    cannot see, so without this every run's system and its stored sensor data stayed in the worker
+    (measured: 27 MB per 20 s run at 1 ms, 9.7 GB after 360 runs in one worker)."""
+    built.mbs.SetPreStepUserFunction(0)
+    built.sc.Reset()
+    built.keep_alive.clear()
+
+
 def solver_settings(sc: Scenario) -> exu.SimulationSettings:
     """Implicit generalized-alpha with modified Newton (the settings measured for this model:
     docs/benchmarks.md, 'One simulation')."""

@@ -245,7 +245,7 @@ def simulate(scenario: Scenario, design_si: dict[str, float] | None = None, *, h
     t [s], the train's speed [m/s], P and Q of every wheel [N], carbody lateral acceleration [m/s²]
     and roll [rad]).
     """
-    from .model import build, solver_settings  # exudyn-heavy import kept local
+    from .model import build, release, solver_settings  # exudyn-heavy import kept local
 
     t0 = time.perf_counter()
     sc = scenario
@@ -260,6 +260,7 @@ def simulate(scenario: Scenario, design_si: dict[str, float] | None = None, *, h
         "wall_time_s": None,
         "model_hash": model_hash(scenario, design_si),
     }
+    built = None
     try:
         exu.config.printToConsole = False  # exudyn's warnings (user-function allocation, inertia) would mix into --json
         try:
@@ -301,5 +302,8 @@ def simulate(scenario: Scenario, design_si: dict[str, float] | None = None, *, h
     except Exception as exc:  # never kill a batch
         out["status"] = "error"
         out["reason"] = f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=3)}"[:2000]
+    finally:
+        if built is not None:
+            release(built)
     out["wall_time_s"] = time.perf_counter() - t0
     return SimResult(**out)

@@ -149,3 +149,27 @@ def test_harmonic_wind_at_the_sway_frequency_beats_off_resonance():
         return roll[t > 4].std()
 
     assert roll_response(0.59) > 2.0 * roll_response(3.0)
+
+
+def test_a_released_system_leaves_nothing_behind_in_the_worker():
+    """exudyn's C++ system holds the Python pre-step function and the function holds the system, a
+    cycle the garbage collector cannot see: without sim.model.release every run's system and its
+    sensor data stayed in a worker (9.7 GB after 360 runs). Released, the pre-step function is
+    collected; not released, it is not."""
+    import gc
+    import weakref
+
+    from sim.model import build, release, solver_settings
+
+    sc = scenario("scenario.solver.end_time=0.1 s")
+    alive = {}
+    for rel in (False, True):
+        b = build(sc)
+        b.mbs.SolveDynamic(solver_settings(sc))
+        ref = weakref.ref(b.keep_alive[-1])
+        if rel:
+            release(b)
+        del b
+        gc.collect()
+        alive[rel] = ref() is not None
+    assert alive == {False: True, True: False}
