@@ -1,8 +1,9 @@
 """What studies cost and what they chose, side by side, from their run directories.
 
 For each run directory: the designs and runs simulated (training and verification), the simulated
-seconds and the summed simulation wall time (every run's own wall time, which runs started side by
-side on one machine make comparable), the study's elapsed wall time (first planned to last
+seconds, the summed simulation CPU time (every run's worker CPU seconds: its cost whatever else
+shares the machine) and wall time (every run's own wall time, comparable only where the studies
+shared the machine alike throughout), the study's elapsed wall time (first planned to last
 finished row), the realisations per design, and the verdict of its chosen design on the unseen
 realisations with the worst metric/limit ratio there (mean and standard deviation over the seeds).
 
@@ -47,6 +48,7 @@ def measure(config: str, run_dir: str) -> dict:
         "verify_runs": sum(v["runs"] for v in verify),
         "simulated_s": sum(v["simulated_s"] for v in train + verify),
         "simulation_wall_s": sum(v["wall_s"] for v in train + verify),
+        "simulation_cpu_s": sum(v.get("cpu_s", 0.0) for v in train + verify),
         "elapsed_s": (t1 - t0) if t0 and t1 else float("nan"),
         "realisations_per_design": acc.get("realisations_per_design"),
     }
@@ -79,15 +81,20 @@ def main() -> None:
     rows = [(p, measure(*p.split(":", 1))) for p in args.pairs]
     base = rows[args.baseline][1]
     print(
-        "| study | designs | training runs (screening) | verification runs | simulation wall [s] (ratio) "
-        "| elapsed [min] (ratio) "
+        "| study | designs | training runs (screening) | verification runs | simulation CPU [s] (ratio) "
+        "| simulation wall [s] (ratio) | elapsed [min] (ratio) "
         "| improvement shown / worse | worst ratio on unseen seeds (mean ± sd) |"
     )
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|")
     for p, m in rows:
         print(
             f"| {p.split(':', 1)[1]} | {m['designs']} | {m['train_runs']} ({m['screen_runs']}) | {m['verify_runs']} | "
-            f"{m['simulation_wall_s']:.0f} ({m['simulation_wall_s'] / base['simulation_wall_s']:.2f}) | "
+            + (
+                f"{m['simulation_cpu_s']:.0f} ({m['simulation_cpu_s'] / base['simulation_cpu_s']:.2f}) | "
+                if base["simulation_cpu_s"]
+                else "— | "
+            )
+            + f"{m['simulation_wall_s']:.0f} ({m['simulation_wall_s'] / base['simulation_wall_s']:.2f}) | "
             f"{m['elapsed_s'] / 60:.1f} ({m['elapsed_s'] / base['elapsed_s']:.2f}) | "
             f"{m.get('shown', '—')} / {m.get('worse', '—')} | "
             + (f"{m['worst_ratio_mean']:.3f} ± {m['worst_ratio_sd']:.3f}" if "worst_ratio_mean" in m else "—")

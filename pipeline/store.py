@@ -48,7 +48,8 @@ CREATE TABLE IF NOT EXISTS simulations (
     created_at REAL NOT NULL,
     finished_at REAL,
     n_realisations INTEGER,          -- robust: the training realisations its aggregate stands on
-    fidelity TEXT                    -- NULL: the study's own; else the cheaper fidelity (e.g. 'step 2 ms')
+    fidelity TEXT,                   -- NULL: the study's own; else the cheaper fidelity (e.g. 'step 2 ms')
+    cpu_time_s REAL                  -- the worker's CPU seconds (a robust design's: its runs' sum)
 );
 CREATE TABLE IF NOT EXISTS cycles (
     cycle INTEGER PRIMARY KEY,
@@ -81,7 +82,8 @@ CREATE TABLE IF NOT EXISTS realisations (
     simulated_time_s REAL,
     attempts INTEGER NOT NULL DEFAULT 0,
     created_at REAL NOT NULL,
-    finished_at REAL
+    finished_at REAL,
+    cpu_time_s REAL                  -- the worker's CPU seconds
 );
 CREATE TABLE IF NOT EXISTS artefacts (
     name TEXT PRIMARY KEY, path TEXT NOT NULL, kind TEXT NOT NULL, created_at REAL NOT NULL
@@ -93,7 +95,12 @@ DONE_STATUSES = ("ok", "failed", "diverged", "flange_climb", "solver_failed", "e
 
 
 def _cost(row) -> dict:
-    return {"runs": row["n"], "simulated_s": round(row["sim"] or 0.0, 3), "wall_s": round(row["wall"] or 0.0, 3)}
+    return {
+        "runs": row["n"],
+        "simulated_s": round(row["sim"] or 0.0, 3),
+        "wall_s": round(row["wall"] or 0.0, 3),
+        "cpu_s": round(row["cpu"] or 0.0, 3),
+    }
 
 
 def stored_result(row: dict) -> SimResult:
@@ -106,6 +113,7 @@ def stored_result(row: dict) -> SimResult:
         simulated_time_s=row["simulated_time_s"],
         wall_time_s=row["wall_time_s"],
         model_hash=row["model_hash"],
+        cpu_time_s=row.get("cpu_time_s"),
     )
 
 
@@ -158,6 +166,10 @@ class RunStore:
             self.db.execute("ALTER TABLE simulations ADD COLUMN n_realisations INTEGER")
         if "fidelity" not in have:
             self.db.execute("ALTER TABLE simulations ADD COLUMN fidelity TEXT")
+        for table in ("simulations", "realisations"):
+            cols = {r["name"] for r in self.db.execute(f"PRAGMA table_info({table})").fetchall()}
+            if "cpu_time_s" not in cols:
+                self.db.execute(f"ALTER TABLE {table} ADD COLUMN cpu_time_s REAL")
 
     # --- locking
     def _take_lock(self) -> None:
@@ -271,7 +283,7 @@ class RunStore:
         with self.transaction() as db:
             db.execute(
                 f"UPDATE {table} SET status = ?, reason = ?, metrics = ?, max_location = ?, wall_time_s = ?,"
-                " simulated_time_s = ?, attempts = attempts + 1, finished_at = ? WHERE id = ?",
+                " simulated_time_s = ?, cpu_time_s = ?, attempts = attempts + 1, finished_at = ? WHERE id = ?",
                 (
                     result.status,
                     result.reason,
@@ -279,6 +291,7 @@ class RunStore:
                     json.dumps(result.max_location),
                     result.wall_time_s,
                     result.simulated_time_s,
+                    result.cpu_time_s,
                     time.time(),
                     row_id,
                 ),
@@ -346,12 +359,14 @@ class RunStore:
         the runs finished, simulated seconds and simulation wall seconds; and how many training
         realisations each design received, at any fidelity."""
         by_origin = self.db.execute(
-            "SELECT origin, COUNT(*) AS n, SUM(simulated_time_s) AS sim, SUM(wall_time_s) AS wall FROM simulations "
+            "SELECT origin, COUNT(*) AS n, SUM(simulated_time_s) AS sim, SUM(wall_time_s) AS wall, "
+            "SUM(cpu_time_s) AS cpu FROM simulations "
             "WHERE status != 'pending' GROUP BY origin ORDER BY origin"
         ).fetchall()
         out: dict = {"designs": {r["origin"]: _cost(r) for r in by_origin}}
         runs = self.db.execute(
-            "SELECT role, load_case, COUNT(*) AS n, SUM(simulated_time_s) AS sim, SUM(wall_time_s) AS wall "
+            "SELECT role, load_case, COUNT(*) AS n, SUM(simulated_time_s) AS sim, SUM(wall_time_s) AS wall, "
+            "SUM(cpu_time_s) AS cpu "
             "FROM realisations WHERE status != 'pending' GROUP BY role, load_case ORDER BY role, load_case"
         ).fetchall()
         if runs:
@@ -426,7 +441,10 @@ class RunStore:
             raise StoreError(f"--table {table!r}: allowed 'simulations', 'realisations' or 'cycles'")
         rows = []
         for r in source:
-            row = {k: r.get(k) for k in (*own, "status", "reason", "wall_time_s", "simulated_time_s", "attempts")}
+            row = {
+                k: r.get(k)
+                for k in (*own, "status", "reason", "wall_time_s", "cpu_time_s", "simulated_time_s", "attempts")
+            }
             row.update({f"design.{k}": v for k, v in (r["design"] or {}).items()})
             row.update({f"metric.{k}": v for k, v in (r["metrics"] or {}).items()})
             rows.append(row)

@@ -46,7 +46,7 @@ def _part(r: SimResult) -> dict:
 def combined_skeleton(results: list[tuple[object, SimResult]], key: str, what) -> dict:
     """The fields of the result several runs [(label, result)] make together, before its metrics:
     the first failure's status, with its reason naming the run (``what(label)``), else ok; the summed
-    simulated and wall times; and each run's :func:`_part` under ``key``."""
+    simulated, wall and CPU times; and each run's :func:`_part` under ``key``."""
     bad = [(n, r) for n, r in results if not r.ok]
     return {
         "status": bad[0][1].status if bad else "ok",
@@ -55,6 +55,7 @@ def combined_skeleton(results: list[tuple[object, SimResult]], key: str, what) -
         "max_location": None,
         "simulated_time_s": sum(r.simulated_time_s or 0.0 for _, r in results),
         "wall_time_s": sum(r.wall_time_s or 0.0 for _, r in results),
+        "cpu_time_s": sum(r.cpu_time_s or 0.0 for _, r in results),
         key: {str(name): _part(r) for name, r in results},
     }
 

@@ -22,6 +22,7 @@ class SimResult:
     simulated_time_s: float | None = None
     wall_time_s: float | None = None
     model_hash: str | None = None
+    cpu_time_s: float | None = None  # the worker's CPU seconds: a run's cost, whatever else shares the machine
     static_wheel_load_kN: float | None = None
     wheel_lift_time_s: float | None = None
     postprocess: dict | None = None  # how the metrics were read (sim.params.Postprocess)

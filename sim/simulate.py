@@ -247,7 +247,7 @@ def simulate(scenario: Scenario, design_si: dict[str, float] | None = None, *, h
     """
     from .model import build, release, solver_settings  # exudyn-heavy import kept local
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     sc = scenario
     if design_si:
         sc = apply_scenario_design(scenario, design_si)
@@ -306,4 +306,5 @@ def simulate(scenario: Scenario, design_si: dict[str, float] | None = None, *, h
         if built is not None:
             release(built)
     out["wall_time_s"] = time.perf_counter() - t0
+    out["cpu_time_s"] = time.process_time() - c0
     return SimResult(**out)

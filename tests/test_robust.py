@@ -212,6 +212,7 @@ def test_a_robust_study_stores_every_realisation_aggregates_verifies_and_resumes
     train = acc["realisation_runs"]["train / scenario"]
     assert train["runs"] == len([r for r in _realisation_rows(tmp_path) if r["role"] == "train"])
     assert train["simulated_s"] == pytest.approx(train["runs"] * 1.0, rel=0.05)  # 1 s simulated each
+    assert 0 < train["cpu_s"] <= 1.5 * train["wall_s"]  # each run's worker CPU seconds, its cost
     st = status(tmp_path)["chosen"]
     from .test_cli import cli
 
