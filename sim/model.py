@@ -29,6 +29,7 @@ from .contact.geometry import ContactTable
 from .contact.law import ContactConstants
 from .contact.profiles import load_profile
 from .contact.setup import ContactModel, contact_model
+from .metrics import full_unloading_window
 from .motion import Motion, reference_motion
 from .params import Scenario
 from .parts.bodies import add_car, static_wheel_load
@@ -263,7 +264,8 @@ def _prestep(built: Built, rails: RailInputs, driveline, curve, wind: WindLoads,
         built.ws_nodes,
     )
     slowest = float(min(motion.speed(0.0), motion.speed(sc.solver.end_time)))
-    rules = StopRules(sc, built.table, built.drop, len(ws_nodes), car_names=built.car_names, speed=slowest)
+    hold = full_unloading_window(sc.postprocess, sc.solver.output_rate, slowest or sc.speed, sc.solver.end_time)
+    rules = StopRules(sc, built.table, built.drop, len(ws_nodes), hold=hold, car_names=built.car_names)
     current, start_of_step = exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep
     ws_index: list[np.ndarray] = []
     rails_time = [None]  # the time rails.now was last set for [s]

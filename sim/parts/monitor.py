@@ -4,8 +4,8 @@
 * ``flange_climb``: a wheelset shifted beyond ``max_lateral_shift`` towards a flange;
 * ``wheel_lift``: a wheel more than ``max_wheel_lift`` (default the flange height) above its rail;
 * ``unloaded`` (only with ``stop_at_full_unloading``): both wheels on one side of a bogie off
-  their rails for as long as the metrics' post-processing window
-  (:func:`sim.metrics.full_unloading_window`), so the post-processed unloading reads complete.
+  their rails for as long as the metrics' post-processing window (``hold``, which the model reads
+  from :func:`sim.metrics.full_unloading_window`), so the post-processed unloading reads complete.
 
 The state is compared with the rails at the state's own time (the start of the step), not the
 time the step ends at.
@@ -18,17 +18,17 @@ from numba import njit
 
 from ..contact.geometry import ContactTable
 from ..contact.law import wheel_geometry
-from ..metrics import full_unloading_window
 
 
 class StopRules:
-    def __init__(self, sc, table: ContactTable, drop: float, n_wheelsets: int, *, car_names=None, speed=None):
-        """``speed`` [m/s]: the slowest of the run (sets the unloading window; default the scenario's)."""
+    def __init__(self, sc, table: ContactTable, drop: float, n_wheelsets: int, *, hold: float, car_names=None):
+        """``hold`` [s]: how long both wheels of a bogie side must be off their rails to stop (the
+        metrics' post-processing window at the run's slowest speed)."""
         s = sc.solver
         self.s_lim = s.max_lateral_shift
         self.lift_lim = s.max_wheel_lift or table.flange_height
         self.stop_unloaded = s.stop_at_full_unloading
-        self.hold = full_unloading_window(sc.postprocess, s.output_rate, speed or sc.speed, s.end_time)
+        self.hold = hold
         self.skip = sc.postprocess.skip_time_s  # the metrics ignore what happens before
         self.table, self.drop = table, drop
         self.grid = table.grid2()  # the contact law's own geometry (over the roll when it is tabulated)
