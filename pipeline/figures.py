@@ -90,15 +90,19 @@ def convergence(n_sims, criterion, threshold, cycles, hypervolume):
     return fig
 
 
-def parity(pred, sim):
-    """Predicted vs simulated per metric (arrays (n, 5))."""
+def parity(pred, sim, full=None):
+    """Predicted vs simulated per metric (arrays (n, 5)); ``full`` (n,) bool: which simulations stand
+    on every training realisation (filled markers; the others open)."""
+    full = np.ones(len(pred), bool) if full is None else np.asarray(full, bool)
     fig, axes = plt.subplots(1, 5, figsize=(14, 3.2))
     for j, (k, ax) in enumerate(zip(METRIC_KEYS, axes, strict=True)):
         p, s = pred[:, j], sim[:, j]
         lo, hi = np.nanmin([p.min(), s.min()]), np.nanmax([p.max(), s.max()])
         pad = 0.05 * (hi - lo or 1.0)
         ax.plot([lo - pad, hi + pad], [lo - pad, hi + pad], "k:", lw=1)
-        ax.plot(s, p, "o", ms=4, alpha=0.7)
+        ax.plot(s[full], p[full], "o", ms=4, alpha=0.7, color="tab:blue")
+        if (~full).any():
+            ax.plot(s[~full], p[~full], "o", ms=4, alpha=0.7, mfc="none", color="tab:blue")
         ax.set_xlabel(f"simulated {UNITS[k]}")
         ax.set_ylabel(f"predicted {UNITS[k]}")
         ax.grid(alpha=0.3)

@@ -30,7 +30,7 @@ from . import figures
 from .errors import StageError
 from .histories import load_history
 from .provenance import versions
-from .stages import load_front_file, load_surrogate, realisations_of, successful_rows
+from .stages import load_front_file, load_surrogate, on_every_realisation, realisations_of, successful_rows
 from .study import Study
 
 
@@ -667,7 +667,7 @@ def _chosen_design(r: _Ctx) -> None:
 
 def _convergence_and_quality(r: _Ctx) -> None:
     """The loop's convergence and the surrogate's quality."""
-    store, exp, doc, sims, cycles = r.store, r.exp, r.doc, r.sims, r.cycles
+    store, exp, doc, sims, cycles, study = r.store, r.exp, r.doc, r.sims, r.cycles, r.study
     if cycles:
         doc.heading("Convergence")
         n_sims = [
@@ -700,7 +700,7 @@ def _convergence_and_quality(r: _Ctx) -> None:
         )
 
         doc.heading("Surrogate quality")
-        pred, simv = [], []
+        pred, simv, full = [], [], []
         by_id = {r["id"]: r for r in sims}
         for c in cycles:
             _, Fc = candidates(load_front_file(store.root / c["front_path"]))
@@ -710,11 +710,19 @@ def _convergence_and_quality(r: _Ctx) -> None:
                 if r and r["status"] == "ok":
                     pred.append(Fc[i])
                     simv.append(_vec(r["metrics"]))
+                    full.append(on_every_realisation(study, r))
         if pred:
+            raced = not all(full)
             doc.figure(
-                figures.parity(np.array(pred), np.array(simv)),
+                figures.parity(np.array(pred), np.array(simv), np.array(full)),
                 "parity",
-                "Surrogate prediction vs simulation at every re-simulated front solution",
+                "Surrogate prediction vs simulation at every re-simulated front solution"
+                + (
+                    "; filled: on every training realisation (the criterion's), open: raced out after fewer "
+                    "realisations (their scatter besides the surrogate's error)"
+                    if raced
+                    else ""
+                ),
             )
         q = cycles[-1].get("quality")
         if q:
