@@ -231,21 +231,26 @@ def safe_speed(
     if not 0 < lo < hi:
         raise SearchError(f"speed range must satisfy 0 < min < max, got {lo * 3.6:g}…{hi * 3.6:g} km/h")
     base = with_wind(with_radius(stopping_early(sc, criterion), radius), wind_speed)
-    evaluate = _evaluator(lambda i, v: with_speed(base, v), design_si or {}, executor, retries, criterion, robust)
-    (b,) = bracket_search([Bracket(lo, hi)], evaluate, criterion, tolerance=tolerance, points=points)
-    band = bootstrap_band(b, criterion, robust)
+
+    def search(rs: RobustSpec | None) -> tuple[Bracket, tuple[float, float] | None]:
+        """The bracketing search judged over ``rs``'s realisations, and its band."""
+        ev = _evaluator(lambda i, v: with_speed(base, v), design_si or {}, executor, retries, criterion, rs)
+        (b,) = bracket_search([Bracket(lo, hi)], ev, criterion, tolerance=tolerance, points=points)
+        return b, bootstrap_band(b, criterion, rs)
+
+    def kmh(x):
+        return None if x is None else x * 3.6
+
+    b, band = search(robust)
     parts = {}
     for source, part in _source_robusts(base, robust, split).items():
-        ev = _evaluator(lambda i, v: with_speed(base, v), design_si or {}, executor, retries, criterion, part)
-        (bs,) = bracket_search([Bracket(lo, hi)], ev, criterion, tolerance=tolerance, points=points)
-        pb = bootstrap_band(bs, criterion, part)
-        parts[source] = {"safe_speed_kmh": None if bs.safe is None else bs.safe * 3.6,
-                         "band_kmh": None if pb is None else [pb[0] * 3.6, pb[1] * 3.6]}  # fmt: skip
+        bs, pb = search(part)
+        parts[source] = {"safe_speed_kmh": kmh(bs.safe), "band_kmh": None if pb is None else [kmh(x) for x in pb]}
     return {
-        "safe_speed_kmh": None if b.safe is None else b.safe * 3.6,
-        "band_kmh": None if band is None else [band[0] * 3.6, band[1] * 3.6],
+        "safe_speed_kmh": kmh(b.safe),
+        "band_kmh": None if band is None else [kmh(x) for x in band],
         "band_parts": parts or None,
-        "unsafe_speed_kmh": None if b.unsafe is None else b.unsafe * 3.6,
+        "unsafe_speed_kmh": kmh(b.unsafe),
         "criterion": str(criterion),
         "metric": criterion.metric,
         "limit": criterion.limit,
@@ -283,15 +288,15 @@ def characteristic_wind_curve(
         raise SearchError("give at least one train speed")
     base = with_radius(stopping_early(sc, criterion), radius)
     scen = [with_speed(base, v) for v in train_speeds]
-    evaluate = _evaluator(lambda i, w: with_wind(scen[i], w), design_si or {}, executor, retries, criterion, robust)
-    brackets = bracket_search(
-        [Bracket(lo, hi) for _ in train_speeds], evaluate, criterion, tolerance=tolerance, points=points
-    )
-    parts: dict[str, list] = {}
-    for source, part in _source_robusts(base, robust, split).items():
-        ev = _evaluator(lambda i, w: with_wind(scen[i], w), design_si or {}, executor, retries, criterion, part)
+
+    def search(rs: RobustSpec | None) -> tuple[list[Bracket], list]:
+        """One bracketing search per train speed judged over ``rs``'s realisations, and their bands."""
+        ev = _evaluator(lambda i, w: with_wind(scen[i], w), design_si or {}, executor, retries, criterion, rs)
         bs = bracket_search([Bracket(lo, hi) for _ in train_speeds], ev, criterion, tolerance=tolerance, points=points)
-        parts[source] = [bootstrap_band(x, criterion, part) for x in bs]
+        return bs, [bootstrap_band(x, criterion, rs) for x in bs]
+
+    brackets, bands = search(robust)
+    parts = {source: search(part)[1] for source, part in _source_robusts(base, robust, split).items()}
     return {
         "criterion": str(criterion),
         "radius_m": None if base.track.layout is None else base.track.layout.radius,
@@ -299,7 +304,7 @@ def characteristic_wind_curve(
             {
                 "train_speed_kmh": v * 3.6,
                 "critical_wind_ms": b.safe,
-                "band_ms": None if (band := bootstrap_band(b, criterion, robust)) is None else list(band),
+                "band_ms": None if bands[j] is None else list(bands[j]),
                 "band_parts_ms": {x: None if p[j] is None else list(p[j]) for x, p in parts.items()} or None,
                 "first_failing_wind_ms": b.unsafe,
                 "evaluations": len(b.evaluations),

@@ -87,11 +87,7 @@ class RobustSpec:
                     f"initial_seeds {self.initial_seeds}: give at least 1 and fewer than the "
                     f"{len(self.track_seeds)} track_seeds (the rest go to the designs kept)"
                 )
-            if self.aggregate != "mean":
-                raise RealisationError(
-                    f"initial_seeds with aggregate {self.aggregate!r}: a design on fewer realisations estimates "
-                    "the mean without bias, not a max, mean + k sigma or CVaR; use aggregate: mean"
-                )
+            self._mean_only("initial_seeds")
         bad = [x for x in self.sources if x not in SOURCES]
         if bad or not self.sources or len(set(self.sources)) != len(self.sources):
             raise RealisationError(f"sources {list(self.sources)}: give one or more of {list(SOURCES)}, each once")
@@ -120,6 +116,10 @@ class RobustSpec:
                 f"{name} {r}: give the realisations of each rung, at least two, increasing from >= 1 to the "
                 f"{n} track_seeds (e.g. {list(range(1, n + 1))})"
             )
+        self._mean_only(name)
+
+    def _mean_only(self, name: str) -> None:
+        """A race (``name`` its setting) needs aggregate mean: it keeps designs on fewer realisations."""
         if self.aggregate != "mean":
             raise RealisationError(
                 f"{name} with aggregate {self.aggregate!r}: a design on fewer realisations estimates the mean "

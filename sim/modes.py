@@ -107,7 +107,7 @@ def vehicle_modes(scenario, design_si: dict[str, float] | None = None, *, max_hz
     damping_ratio (−Re λ/|λ|), sorted by frequency. Over-damped modes are left out."""
     import exudyn.solver as es
 
-    from .model import build, solver_settings
+    from .model import build, release, solver_settings
     from .params import apply_scenario_design
 
     sc = scenario
@@ -139,6 +139,7 @@ def vehicle_modes(scenario, design_si: dict[str, float] | None = None, *, max_hz
                 "shape": shape(phi, built),
             }
         )
+    release(built)  # a critical-speed scan builds one system per speed
     return sorted(out, key=lambda m: m["frequency_hz"])
 
 
