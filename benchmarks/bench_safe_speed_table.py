@@ -7,13 +7,18 @@ unloading factor (Q0 − Q)/Q0 < 0.8 (here the wheel-load reduction ΔP/P̄, the
 wheelset) and derailment coefficient Q/P < 0.8; one bracketing search per criterion, the safe
 speed the smaller answer. ``--train FILE`` runs the same table on a train
 (``scenario.train=FILE``); ``--track-seeds 1,2,3`` judges every speed on those track realisations
-(``--aggregate``, default max: every realisation must hold) instead of the track file's one.
+(``--aggregate``, default max: every realisation must hold; ``quantile`` at ``--alpha``: an exceedance
+probability) instead of the track file's one; ``--together`` judges both criteria in one search
+(optimise.limits.AllOf: the worst of value / limit per run, so a quantile bounds the probability
+that either breaks), ``--split-band`` adds each random source's band alone, ``--set`` overrides
+the config (e.g. a turbulent wind).
 Every search is cached in ``--cache`` (JSON lines), so a killed table resumes (rows are keyed by
 MODEL_VERSION, so a model change never reuses them).
 
 Usage: python benchmarks/bench_safe_speed_table.py [--config configs/curve.yaml]
        [--radii 4500,7000,9000] [--winds 15,20,25,30] [--train trains/...] [--workers 2]
-       [--tolerance 10] [--track-seeds 1,2,3 [--aggregate max]] [--cells 7000:20,...] [--criteria U,Q]
+       [--tolerance 10] [--track-seeds 1,2,3 [--aggregate max] [--alpha 0.9] [--split-band]]
+       [--cells 7000:20,...] [--criteria U,Q] [--together] [--points 2] [--set a.b=c ...]
        [--cache runs/safe_speed_table.jsonl]
 """
 
@@ -28,7 +33,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from benchmarks.runcache import RunCache  # noqa: E402
-from optimise.speedlimit import Criterion, safe_speed  # noqa: E402
+from optimise.limits import AllOf, Criterion  # noqa: E402
+from optimise.speedlimit import safe_speed  # noqa: E402
 from pipeline.config import load  # noqa: E402
 from sampling.executors import LocalPool  # noqa: E402
 from sampling.realisations import RobustSpec  # noqa: E402
@@ -49,17 +55,30 @@ def main() -> None:
     ap.add_argument("--speed-max", type=float, default=400.0, help="[km/h]")
     ap.add_argument("--track-seeds", default=None, help="comma-separated; default: the track file's realisation")
     ap.add_argument("--aggregate", default="max")
+    ap.add_argument("--alpha", type=float, default=0.8, help="the quantile / cvar level")
+    ap.add_argument("--split-band", action="store_true", help="each random source's band alone too")
+    ap.add_argument("--together", action="store_true", help="one search judging every criterion at once")
+    ap.add_argument("--points", type=int, default=2, help="interior points per round (1: bisection)")
+    ap.add_argument("--set", action="append", default=[], dest="sets", help="config override a.b=c")
     ap.add_argument("--cells", default=None, help="only these radius:wind cells, e.g. 7000:20,9000:20")
     ap.add_argument("--criteria", default="U,Q", help="U (unloading), Q (derailment) or both: U,Q")
     ap.add_argument("--cache", default="runs/safe_speed_table.jsonl")
     a = ap.parse_args()
     robust = None
     if a.track_seeds:
-        robust = RobustSpec(tuple(int(x) for x in a.track_seeds.split(",")), aggregate=a.aggregate)
-    suffix = "" if robust is None else f"|seeds {a.track_seeds} {a.aggregate}"
+        robust = RobustSpec(tuple(int(x) for x in a.track_seeds.split(",")), aggregate=a.aggregate, alpha=a.alpha)
+    alpha = f" {a.alpha:g}" if a.aggregate in ("quantile", "cvar") else ""
+    suffix = (
+        ("" if robust is None else f"|seeds {a.track_seeds} {a.aggregate}{alpha}")
+        + "".join(f"|{x}" for x in a.sets)
+        + ("|split" if a.split_band else "")
+    )
     only = None if a.cells is None else {(int(r), float(w)) for r, w in (c.split(":") for c in a.cells.split(","))}
     wanted = dict(zip("UQ", CRITERIA, strict=True))
     criteria = [wanted[c] for c in a.criteria.split(",")]
+    tags = a.criteria.split(",")
+    if a.together and len(criteria) > 1:
+        criteria, tags = [AllOf(tuple(criteria))], ["+".join(tags)]
     radii = [int(r) for r in a.radii.split(",")]
     winds = [float(w) for w in a.winds.split(",")]
     cache = RunCache(a.cache)
@@ -67,7 +86,7 @@ def main() -> None:
     pool = LocalPool(a.workers)
     try:
         for r in radii:
-            sets = [f"scenario.track=tracks/curve_r{r}_jia_tbt3352.yaml"]
+            sets = [f"scenario.track=tracks/curve_r{r}_jia_tbt3352.yaml", *a.sets]
             if a.train:
                 sets.append(f"scenario.train={a.train}")
             sc = load(a.config, sets).experiment.build_scenario()
@@ -81,7 +100,8 @@ def main() -> None:
                     t0 = time.perf_counter()
                     res = safe_speed(
                         sc, crit, wind_speed=w, radius=None, speed_range=(a.speed_min / 3.6, a.speed_max / 3.6),
-                        tolerance=a.tolerance / 3.6, executor=pool, robust=robust,
+                        tolerance=a.tolerance / 3.6, executor=pool, robust=robust, points=a.points,
+                        split=a.split_band,
                     )  # fmt: skip
                     row = {
                         "key": key,
@@ -90,6 +110,9 @@ def main() -> None:
                         "criterion": str(crit),
                         "safe_kmh": res["safe_speed_kmh"],
                         "unsafe_kmh": res["unsafe_speed_kmh"],
+                        "crossing_kmh": res["crossing_speed_kmh"],
+                        "band_kmh": res["band_kmh"],
+                        "band_parts": res["band_parts"],
                         # where the criterion's metric peaked in the first failing run (which car, which wheelset)
                         "unsafe_where": next(
                             (
@@ -104,8 +127,9 @@ def main() -> None:
                         "wall_s": time.perf_counter() - t0,
                     }
                     cache.add(row)
-                    print(f"R {r} m, {w:g} m/s, {crit}: safe {row['safe_kmh']} km/h ({row['simulations']} runs, "
-                          f"{row['wall_s']:.0f} s)", flush=True)  # fmt: skip
+                    print(f"R {r} m, {w:g} m/s, {crit}: safe {row['safe_kmh']} km/h, crossing {row['crossing_kmh']}, "
+                          f"band {row['band_kmh']}, parts {row['band_parts']}, at {row['unsafe_where']} "
+                          f"({row['simulations']} points, {row['wall_s']:.0f} s)", flush=True)  # fmt: skip
     finally:
         pool.close()
 
@@ -125,11 +149,18 @@ def main() -> None:
             if only is not None and (r, w) not in only:
                 cells.append("")
                 continue
-            tags = [t for t, c in wanted.items() if c in criteria]
-            rows = [done[f"v{MODEL_VERSION}|{a.config}|{a.train}|{r}|{w:g}|{wanted[t]}{suffix}"] for t in tags]
+            rows = [done[f"v{MODEL_VERSION}|{a.config}|{a.train}|{r}|{w:g}|{c}{suffix}"] for c in criteria]
             v = [(x["safe_kmh"] if x["safe_kmh"] is not None else -1.0, x) for x in rows]
             (val, row), tag = min(zip(v, tags, strict=True), key=lambda p: p[0][0])
-            cells.append(f"{fmt(row['safe_kmh'], row['unsafe_kmh'])} ({tag})")
+            binding = (row.get("unsafe_where") or "").split(":")[0] if a.together else tag
+            band = row.get("band_kmh")
+            cross = row.get("crossing_kmh")
+            extra = "" if cross is None or row["unsafe_kmh"] is None else f" x {cross:.0f}"
+            extra += "" if not band else f" [{band[0]:.0f}-{band[1]:.0f}]"
+            for src, part in (row.get("band_parts") or {}).items():
+                pb = part.get("band_kmh")
+                extra += f" {src} " + ("-" if pb is None else f"{pb[0]:.0f}-{pb[1]:.0f}")
+            cells.append(f"{fmt(row['safe_kmh'], row['unsafe_kmh'])}{extra} ({binding})")
         print(f"{r} | " + " | ".join(cells))
     prefix = f"v{MODEL_VERSION}|{a.config}|{a.train}|"
     mine = [

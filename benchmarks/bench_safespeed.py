@@ -20,7 +20,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from optimise.speedlimit import Criterion, safe_speed  # noqa: E402
+from optimise.limits import Criterion  # noqa: E402
+from optimise.speedlimit import safe_speed  # noqa: E402
 from pipeline.config import load  # noqa: E402
 from sampling.executors import LocalPool  # noqa: E402
 

@@ -1,6 +1,8 @@
 """Safe running speed and characteristic wind curves by parallel bracketing on simulations.
 
-The threshold search is :func:`optimise.bracket.bracket_search`; the scenario transforms are in
+The threshold search is :func:`optimise.bracket.bracket_search`; the criteria (one metric, or
+several judged together) are in :mod:`optimise.limits`; the answer read between the evaluated
+points and its bootstrap band over the seeds in :mod:`optimise.bands`; the scenario transforms are in
 :mod:`sim.transforms`; every round's simulations run as one batch (:func:`sampling.runner.run_batch`).
 
 A simulation the model ends early because the vehicle left the rails (flange climb, wheel
@@ -16,56 +18,25 @@ hold); a point any realisation of which failed fails, whatever the aggregate.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 
 from sampling.plan import EvaluationPlan, PlanError
 from sampling.realisations import RobustSpec
 from sampling.runner import run_batch
-from sim.metrics import EXTRA_KEYS, LOWER_IS_WORSE, METRIC_KEYS
 from sim.params import Scenario
 from sim.result import SimResult
 from sim.transforms import full_unloading_stop, with_radius, with_speed, with_wind, without_early_stop
 
+from .bands import bootstrap_band, crossing
 from .bracket import Bracket, SearchError, bracket_search
-
-# criteria that a complete unloading of one bogie side fails by definition: with both wheels
-# of the side carrying nothing, D = 1 and ΔQ/Q0 = 1 exactly (Q/P does not: a lifted wheel has
-# no lateral force either, and the Nadal margin grows)
-FAILS_WHEN_UNLOADED = {"overturning_coefficient", "en14067_unloading"}
+from .limits import AllOf, Criterion
 
 
-@dataclass(frozen=True)
-class Criterion:
-    """``metric`` ≤ ``limit`` (≥ for nadal_margin)."""
-
-    metric: str
-    limit: float
-
-    def __post_init__(self):
-        if self.metric not in METRIC_KEYS + EXTRA_KEYS:
-            raise SearchError(f"criterion metric {self.metric!r} is not one of {sorted(METRIC_KEYS + EXTRA_KEYS)}")
-
-    def holds(self, result: SimResult) -> tuple[bool, float | None]:
-        """Whether a simulation result meets the criterion, and the metric's value."""
-        value = (result.metrics or {}).get(self.metric)
-        if not result.ok or value is None or not np.isfinite(value):
-            return False, value
-        return not self.broken_by(float(value)), float(value)
-
-    def broken_by(self, value: float) -> bool:
-        """Whether a metric value breaks the criterion."""
-        return value < self.limit if self.metric in LOWER_IS_WORSE else value > self.limit
-
-    def __str__(self) -> str:
-        return f"{self.metric} {'>=' if self.metric in LOWER_IS_WORSE else '<='} {self.limit:g}"
-
-
-def stopping_early(sc: Scenario, criterion: Criterion) -> Scenario:
+def stopping_early(sc: Scenario, criterion: Criterion | AllOf) -> Scenario:
     """For criteria that a complete unloading fails, end each run once the unloading has lasted
     the metrics' post-processing window (sim.metrics.full_unloading_window)."""
-    if criterion.metric not in FAILS_WHEN_UNLOADED or criterion.limit >= 1.0:
+    if not criterion.fails_when_unloaded:
         return sc
     return full_unloading_stop(sc, True)
 
@@ -87,7 +58,7 @@ def _evaluator(
     design_si: dict,
     executor,
     retries: int,
-    criterion: Criterion,
+    criterion: Criterion | AllOf,
     robust: RobustSpec | None = None,
 ):
     """Simulate every asked point (on each of ``robust``'s track seeds) in one batch. A run the
@@ -105,7 +76,7 @@ def _evaluator(
         done: dict[int, SimResult] = {}
 
         def on_result(k, result):
-            done[k] = result
+            done[k] = criterion.annotate(result)
 
         # one batch, every task with its own scenario
         run_batch([(k, design_si) for k in scen], scen, executor, retries=retries, on_result=on_result)
@@ -141,45 +112,6 @@ def _realisations(robust: RobustSpec | None) -> dict:
     }
 
 
-def bootstrap_band(
-    b: Bracket, criterion: Criterion, robust: RobustSpec | None, *, n: int = 2000, level: float = 0.9, seed: int = 0
-) -> tuple[float, float] | None:
-    """A ``level`` band [SI] of a search's answer over the track realisations: the seeds resampled
-    with replacement ``n`` times (seeded), each resample's aggregate re-judged at every point the
-    search evaluated and its answer taken by the search's own rule (the highest holding point below
-    the lowest failing one). None without several realisations. The band can only fall on evaluated
-    points, so it is as fine as the search's last rounds; a failed run fails in every resample that
-    draws it."""
-    from sampling.realisations import aggregate_values
-
-    if robust is None or len(robust.track_seeds) < 2 or not b.evaluations:
-        return None
-    seeds = [str(s) for s in robust.track_seeds]
-    xs = np.array([e["x"] for e in b.evaluations])
-    vals = np.full((len(xs), len(seeds)), np.nan)
-    for i, e in enumerate(b.evaluations):
-        per = e.get("realisations") or {}
-        for j, s in enumerate(seeds):
-            p = per.get(s) or per.get(int(s)) or {}
-            if p.get("status") == "ok" and p.get("value") is not None:
-                vals[i, j] = p["value"]
-    low = criterion.metric in LOWER_IS_WORSE
-    rng = np.random.default_rng(seed)
-    answers = []
-    for _ in range(n):
-        pick = rng.integers(0, len(seeds), len(seeds))
-        v = vals[:, pick]
-        holds = np.array(
-            [np.all(np.isfinite(row)) and not criterion.broken_by(aggregate_values(row, robust, lower_is_worse=low))
-             for row in v]
-        )  # fmt: skip
-        unsafe = xs[~holds].min() if (~holds).any() else np.inf
-        below = xs[holds & (xs < unsafe)]
-        answers.append(below.max() if below.size else b.lo)
-    q = (1.0 - level) / 2.0
-    return float(np.quantile(answers, q)), float(np.quantile(answers, 1.0 - q))
-
-
 def _source_robusts(sc: Scenario, robust: RobustSpec | None, split: bool) -> dict[str, RobustSpec]:
     """For a band split into its parts: the realisations with one random source drawn at a time
     (the track irregularity, the turbulent gusts, the stated aerodynamic uncertainty), the others
@@ -196,7 +128,7 @@ def _source_robusts(sc: Scenario, robust: RobustSpec | None, split: bool) -> dic
     return {x: replace(robust, sources=(x,)) for x in have} if len(have) > 1 else {}
 
 
-def _stop_undecided(result: SimResult, criterion: Criterion) -> bool:
+def _stop_undecided(result: SimResult, criterion: Criterion | AllOf) -> bool:
     """An ``unloaded`` early stop whose metric does not (yet) break the criterion."""
     if result.status != "unloaded":
         return False
@@ -208,7 +140,7 @@ def _stop_undecided(result: SimResult, criterion: Criterion) -> bool:
 
 def safe_speed(
     sc: Scenario,
-    criterion: Criterion,
+    criterion: Criterion | AllOf,
     *,
     wind_speed: float,
     radius: float | None,
@@ -245,9 +177,14 @@ def safe_speed(
     parts = {}
     for source, part in _source_robusts(base, robust, split).items():
         bs, pb = search(part)
-        parts[source] = {"safe_speed_kmh": kmh(bs.safe), "band_kmh": None if pb is None else [kmh(x) for x in pb]}
+        parts[source] = {
+            "safe_speed_kmh": kmh(bs.safe),
+            "crossing_speed_kmh": kmh(crossing(bs, criterion, part)),
+            "band_kmh": None if pb is None else [kmh(x) for x in pb],
+        }
     return {
         "safe_speed_kmh": kmh(b.safe),
+        "crossing_speed_kmh": kmh(crossing(b, criterion, robust)),
         "band_kmh": None if band is None else [kmh(x) for x in band],
         "band_parts": parts or None,
         "unsafe_speed_kmh": kmh(b.unsafe),
@@ -263,7 +200,7 @@ def safe_speed(
 
 def characteristic_wind_curve(
     sc: Scenario,
-    criterion: Criterion,
+    criterion: Criterion | AllOf,
     *,
     train_speeds: list[float],
     radius: float | None,
@@ -297,6 +234,7 @@ def characteristic_wind_curve(
 
     brackets, bands = search(robust)
     parts = {source: search(part)[1] for source, part in _source_robusts(base, robust, split).items()}
+    crossings = [crossing(b, criterion, robust) for b in brackets]
     return {
         "criterion": str(criterion),
         "radius_m": None if base.track.layout is None else base.track.layout.radius,
@@ -304,6 +242,7 @@ def characteristic_wind_curve(
             {
                 "train_speed_kmh": v * 3.6,
                 "critical_wind_ms": b.safe,
+                "crossing_wind_ms": crossings[j],
                 "band_ms": None if bands[j] is None else list(bands[j]),
                 "band_parts_ms": {x: None if p[j] is None else list(p[j]) for x, p in parts.items()} or None,
                 "first_failing_wind_ms": b.unsafe,

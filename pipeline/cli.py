@@ -277,10 +277,16 @@ CriterionOpt = Annotated[
     typer.Option(
         "--criterion",
         help="metric that must stay within the limit: en14067_unloading, wheel_load_reduction, "
-        "derailment_coefficient, overturning_coefficient, nadal_margin, …",
+        "derailment_coefficient, overturning_coefficient, nadal_margin, …; comma separated: every one must hold, "
+        "judged per run on the worst of value / limit (e.g. wheel_load_reduction,derailment_coefficient)",
     ),
 ]
-LimitOpt = Annotated[float, typer.Option("--limit", help="the metric's limit (0.9: EN 14067-6 / TSI unloading)")]
+LimitOpt = Annotated[
+    str,
+    typer.Option(
+        "--limit", help="the metric's limit (0.9: EN 14067-6 / TSI unloading); one per --criterion, or one for all"
+    ),
+]
 RadiusOpt = Annotated[
     float | None, typer.Option("--radius", help="curve radius [m] (the track file must have a curve layout)")
 ]
@@ -325,7 +331,7 @@ def safe_speed_cmd(
     wind_speed: Annotated[float, typer.Option("--wind-speed", help="natural wind speed [m/s]")],
     radius: RadiusOpt = None,
     criterion: CriterionOpt = "en14067_unloading",
-    limit: LimitOpt = 0.9,
+    limit: LimitOpt = "0.9",
     speed_min: Annotated[float, typer.Option(help="lowest train speed searched [km/h]")] = 100.0,
     speed_max: Annotated[float, typer.Option(help="highest train speed searched [km/h]")] = 400.0,
     tolerance: Annotated[float, typer.Option(help="bracket width to stop at [km/h]")] = 10.0,
@@ -372,8 +378,10 @@ def _print_safe_speed(r: dict) -> None:
         typer.echo(f"no safe speed in the searched range ({r['criterion']}, wind {r['wind_speed_ms']:g} m/s, {where})")
     else:
         above = "" if r["unsafe_speed_kmh"] is None else f", fails at {r['unsafe_speed_kmh']:.1f} km/h"
+        if r.get("crossing_speed_kmh") is not None and r["unsafe_speed_kmh"] is not None:
+            above += f", limit crossed at {r['crossing_speed_kmh']:.1f} km/h (linear between the two)"
         if r.get("band_kmh"):
-            above += f", 90 % band over the seeds {r['band_kmh'][0]:.1f}-{r['band_kmh'][1]:.1f} km/h"
+            above += f", its 90 % band over the seeds {r['band_kmh'][0]:.1f}-{r['band_kmh'][1]:.1f} km/h"
         for source, part in (r.get("band_parts") or {}).items():
             band = part["band_kmh"]
             above += f"; {source} alone: " + ("no band" if band is None else f"{band[0]:.1f}-{band[1]:.1f} km/h")
@@ -403,7 +411,7 @@ def cwc(
     speeds: Annotated[str, typer.Option(help="train speeds [km/h], comma separated")] = "150,200,250,300,350",
     radius: RadiusOpt = None,
     criterion: CriterionOpt = "en14067_unloading",
-    limit: LimitOpt = 0.9,
+    limit: LimitOpt = "0.9",
     wind_min: Annotated[float, typer.Option(help="lowest natural wind searched [m/s]")] = 10.0,
     wind_max: Annotated[float, typer.Option(help="highest natural wind searched [m/s]")] = 50.0,
     tolerance: Annotated[float, typer.Option(help="bracket width to stop at [m/s]")] = 1.0,
@@ -447,8 +455,10 @@ def cwc(
 def _print_cwc(r: dict) -> None:
     for p in r["points"]:
         w = "below range" if p["critical_wind_ms"] is None else f"{p['critical_wind_ms']:.1f} m/s"
+        if p.get("crossing_wind_ms") is not None and p["first_failing_wind_ms"] is not None:
+            w += f", limit crossed at {p['crossing_wind_ms']:.1f} m/s"
         if p.get("band_ms"):
-            w += f" (90 % band {p['band_ms'][0]:.1f}-{p['band_ms'][1]:.1f} m/s"
+            w += f" (its 90 % band {p['band_ms'][0]:.1f}-{p['band_ms'][1]:.1f} m/s"
             for source, band in (p.get("band_parts_ms") or {}).items():
                 w += f"; {source} alone " + ("—" if band is None else f"{band[0]:.1f}-{band[1]:.1f}")
             w += ")"

@@ -7,11 +7,13 @@ work in SI. The characteristic wind curve is written as JSON, CSV and a PNG plot
 from __future__ import annotations
 
 import json
+import textwrap
 from pathlib import Path
 
 import numpy as np
 
-from optimise.speedlimit import Criterion, characteristic_wind_curve, safe_speed
+from optimise.limits import criteria_from
+from optimise.speedlimit import characteristic_wind_curve, safe_speed
 from sampling.realisations import RealisationError, RobustSpec
 
 from .config import Loaded
@@ -55,7 +57,7 @@ def run_safe_speed(
     wind_speed_ms: float,
     radius_m: float | None,
     metric: str,
-    limit: float,
+    limit: str | float,
     speed_range_kmh: tuple[float, float],
     tolerance_kmh: float,
     design: str = "benchmark",
@@ -64,13 +66,14 @@ def run_safe_speed(
     robust: RobustSpec | None = None,
     split: bool = False,
 ) -> dict:
-    """Highest train speed [km/h] meeting ``metric`` ≤ ``limit`` at the given wind and radius
+    """Highest train speed [km/h] meeting ``metric`` ≤ ``limit`` (comma separated: every one of
+    them, :func:`optimise.limits.criteria_from`) at the given wind and radius
     (judged over ``robust``'s track realisations, if given; ``split``: the band per random source too)."""
     sc, design_si, ex = _setup(loaded, design, workers, scheduler)
     try:
         return safe_speed(
             sc,
-            Criterion(metric, limit),
+            criteria_from(metric, str(limit)),
             wind_speed=wind_speed_ms,
             radius=radius_m,
             speed_range=(speed_range_kmh[0] / 3.6, speed_range_kmh[1] / 3.6),
@@ -91,7 +94,7 @@ def run_cwc(
     train_speeds_kmh: list[float],
     radius_m: float | None,
     metric: str,
-    limit: float,
+    limit: str | float,
     wind_range_ms: tuple[float, float],
     tolerance_ms: float,
     out_dir: Path,
@@ -108,7 +111,7 @@ def run_cwc(
     try:
         res = characteristic_wind_curve(
             sc,
-            Criterion(metric, limit),
+            criteria_from(metric, str(limit)),
             train_speeds=[v / 3.6 for v in train_speeds_kmh],
             radius=radius_m,
             wind_range=wind_range_ms,
@@ -155,9 +158,12 @@ def plot_cwc(res: dict, path: Path, wind_range: tuple[float, float]) -> Path:
             ax.vlines(
                 p["train_speed_kmh"], p["critical_wind_ms"], p["first_failing_wind_ms"], color="C0", lw=3, alpha=0.3
             )
+        mid = p.get("crossing_wind_ms")
+        if mid is not None and p["first_failing_wind_ms"] is not None:
+            ax.plot(p["train_speed_kmh"], mid, "x", color="C1", ms=7)
         if p.get("band_ms"):
             lo, hi = p["band_ms"]
-            mid = p["critical_wind_ms"] if p["critical_wind_ms"] is not None else lo
+            mid = mid if mid is not None else lo
             err = [[max(mid - lo, 0.0)], [max(hi - mid, 0.0)]]
             ax.errorbar(p["train_speed_kmh"], mid, yerr=err, color="C1", capsize=4, lw=1)
         if p["first_failing_wind_ms"] is None:
@@ -171,9 +177,13 @@ def plot_cwc(res: dict, path: Path, wind_range: tuple[float, float]) -> Path:
     if res.get("realisations"):
         rs = res["realisations"]
         where += f", {rs['aggregate']} over track seeds {rs['track_seeds']}"
-    bands = "; orange: 90 % bootstrap band over the seeds" if any(p.get("band_ms") for p in pts) else ""
+    bands = "\norange x: the limit crossed (linear between the bracket's ends)" + (
+        ", with its 90 % bootstrap band over the seeds" if any(p.get("band_ms") for p in pts) else ""
+    )
     ax.set_title(
-        f"Characteristic wind curve: {res['vehicle']}\n{where}; bar = bracket left by the search{bands}", fontsize=9
+        "\n".join(textwrap.wrap(f"Characteristic wind curve: {res['vehicle']}; {where}", 90))
+        + f"\nblue: highest wind that held, bar = bracket left by the search{bands}",
+        fontsize=8,
     )
     ax.set_ylim(0, wind_range[1] * 1.08)
     ax.grid(alpha=0.3)

@@ -7,7 +7,8 @@ import sys
 import pytest
 
 from optimise.bracket import Bracket, SearchError, bracket_search
-from optimise.speedlimit import Criterion, safe_speed
+from optimise.limits import Criterion
+from optimise.speedlimit import safe_speed
 from sim.result import SimResult
 from sim.transforms import ScenarioError, with_speed
 
@@ -304,7 +305,7 @@ def test_the_bootstrap_band_spans_the_seeds_scatter_and_collapses_without_it():
     on the 0.8-quantile (at most a fifth of the realisations exceeding) lands between the two lowest,
     its 90 % band over resampled seeds spans more than the search's tolerance, and identical seeds
     leave no band."""
-    from optimise.speedlimit import bootstrap_band
+    from optimise.bands import bootstrap_band, crossing
     from sampling.realisations import RobustSpec
 
     crit = Criterion("en14067_unloading", 0.9)
@@ -330,7 +331,8 @@ def test_the_bootstrap_band_spans_the_seeds_scatter_and_collapses_without_it():
     assert 11.0 <= b.safe <= 12.2  # the 0.8-quantile of x/t over the seeds passes 1 at x ≈ 11.6
     assert band[0] < b.safe < band[1] + 0.2 and band[1] - band[0] > 1.0
     b, band = search([14.0] * 5)
-    assert b.safe == pytest.approx(14.0, abs=0.2) and band == (b.safe, b.safe)
+    assert b.safe == pytest.approx(14.0, abs=0.2)
+    assert band == (crossing(b, crit, spec), crossing(b, crit, spec)) == pytest.approx((14.0, 14.0))
     assert bootstrap_band(b, crit, None) is None
 
 
