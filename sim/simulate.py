@@ -17,11 +17,12 @@ import numpy as np
 
 from .bogieframe import bogie_frame_stability, frame_accelerations
 from .gauge import gauge_inputs
-from .metrics import compute_metrics, wheel_forces, worst_index
+from .metrics import compute_metrics, worst_index
 from .params import Scenario, apply_scenario_design
 from .resample import uniform
 from .result import STOPS_WITH_METRICS, SimResult
 from .ride import ride_indices
+from .solution import Solution, solve
 from .stability import stability
 from .wear import wear_number
 
@@ -52,16 +53,12 @@ def model_hash(scenario: Scenario, design_si: dict[str, float] | None = None) ->
     return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()[:24]
 
 
-def _stored(mbs, ids) -> np.ndarray:
-    return np.stack([mbs.GetSensorStoredData(i) for i in ids])  # (k, nt, 1 + ncol)
-
-
-def _locate(locations: dict, built, car: int = 0) -> None:
+def _locate(locations: dict, sol: Solution, car: int = 0) -> None:
     """Add where on the track each maximum happened: ``track_position_m``, the position of the
     named wheelset (or bogie centre) of car ``car`` counted like the layout's positions, and its
     ``segment``."""
-    x0 = built.route_x0[4 * car : 4 * car + 4]
-    lead = float(built.route_x0.max())
+    x0 = sol.route_x0[4 * car : 4 * car + 4]
+    lead = float(sol.route_x0.max())
     for loc in locations.values():
         if loc.get("distance_m") is None:
             continue
@@ -76,19 +73,7 @@ def _locate(locations: dict, built, car: int = 0) -> None:
             x = lead
         pos = float(x - lead + loc["distance_m"])
         loc["track_position_m"] = pos
-        loc["segment"] = built.layout.segment(pos + lead)
-
-
-def _mean_speed(built, t: np.ndarray) -> float:
-    """Mean reference speed over the run [m/s] (the metrics' windows in metres use it)."""
-    mo = built.motion
-    return mo.v0 if mo.constant or t[-1] <= 0.0 else float(mo.distance(t[-1]) / t[-1])
-
-
-def train_speed(built, t: np.ndarray, qd: np.ndarray) -> np.ndarray:
-    """The train's speed [m/s] at ``t``: the reference motion's plus the wheelsets' mean
-    longitudinal velocity in its frame (``qd`` (n, nt, 6))."""
-    return built.motion.speed(t) + qd[:, :, 0].mean(axis=0)
+        loc["segment"] = sol.layout.segment(pos + lead)
 
 
 def _car_disciplines(sc: Scenario, v, t, cb_a, cb_q, bg_a, sum_y, T, load: float, skip: float) -> dict:
@@ -110,26 +95,25 @@ def _car_disciplines(sc: Scenario, v, t, cb_a, cb_q, bg_a, sum_y, T, load: float
     return out
 
 
-def _disciplines(built, sc: Scenario, t: np.ndarray, forces: dict) -> tuple[dict, dict, dict]:
+def _disciplines(sol: Solution, sc: Scenario) -> tuple[dict, dict, dict]:
     """The other disciplines' measures of a run, read after the track's irregularity fade-in, per car
     and the worst over the cars: (metrics, max_location naming the car, per car); one car: no cars."""
+    t = sol.t
     skip = max(sc.postprocess.skip_time_s, sc.track.fade_in_length / max(sc.speed, 1.0))
     if t.size < 2 or t[-1] - skip < 1.0:
         return {}, {}, {}
-    cb_a, cb_q = _stored(built.mbs, built.sensors["cb_a"]), _stored(built.mbs, built.sensors["cb_q"])
-    bg_a = _stored(built.mbs, built.sensors["bg_a"])[:, :, 1:]  # (2 per car, nt, 6)
-    Q = forces["Q"]
+    Q = sol.forces["Q"]
     sum_y = uniform(t, Q[0::2] + Q[1::2], sc.solver.output_rate, skip)
     per = [
-        _car_disciplines(sc, v, t, cb_a[i][:, 1:], cb_q[i][:, 1:], bg_a[2 * i : 2 * i + 2], sum_y[4 * i : 4 * i + 4],
-                         forces["T"][8 * i : 8 * i + 8], built.static_wheel_loads[i], skip)
+        _car_disciplines(sc, v, t, sol.carbody_a[i], sol.carbody_q[i], sol.bogie_a[2 * i : 2 * i + 2],
+                         sum_y[4 * i : 4 * i + 4], sol.forces["T"][8 * i : 8 * i + 8], sol.static_wheel_loads[i], skip)
         for i, v in enumerate(sc.vehicles())
     ]  # fmt: skip
     if len(per) == 1:
         return per[0], {}, {}
     whole = [dict.fromkeys(p, {"where": "its car body and running gear"}) for p in per]
-    metrics, where = _worst_over_cars(per, whole, built.car_names)
-    return metrics, where, dict(zip(built.car_names, per, strict=True))
+    metrics, where = _worst_over_cars(per, whole, sol.car_names)
+    return metrics, where, dict(zip(sol.car_names, per, strict=True))
 
 
 def _worst_over_cars(metrics: list[dict], locations: list[dict], names: list[str]) -> tuple[dict, dict]:
@@ -148,60 +132,56 @@ def _worst_over_cars(metrics: list[dict], locations: list[dict], names: list[str
     return worst, where
 
 
-def _metrics(built, sc: Scenario, forces: dict, t: np.ndarray, q: np.ndarray) -> dict:
+def _metrics(sol: Solution, sc: Scenario) -> dict:
     """The metrics of every car (wheels 8i..8i+7, wheelsets 4i..4i+3) and, for a train, the worst
     over its cars with ``max_location`` naming the car, and ``per_car``: {name: {metric: value}}."""
     per = []
-    for i in range(len(built.car_names)):
+    for i in range(len(sol.car_names)):
         res = compute_metrics(
-            forces["P"][8 * i : 8 * i + 8],
-            forces["Q"][8 * i : 8 * i + 8],
-            t,
-            static_wheel_load=built.static_wheel_loads[i],
+            sol.forces["P"][8 * i : 8 * i + 8],
+            sol.forces["Q"][8 * i : 8 * i + 8],
+            sol.t,
+            static_wheel_load=sol.static_wheel_loads[i],
             pp=sc.postprocess,
             output_rate=sc.solver.output_rate,
-            speed=_mean_speed(built, t),
-            yaw=q[4 * i : 4 * i + 4, :, 6],
-            flange_angle=float(built.table.contact_angle.max()),
+            speed=sol.mean_speed(),
+            yaw=sol.wheelset_q[4 * i : 4 * i + 4, :, 5],
+            flange_angle=sol.flange_angle,
             friction=sc.track.friction,
         )
-        _locate(res["max_location"], built, i)
+        _locate(res["max_location"], sol, i)
         per.append(res)
     if len(per) == 1:
         return per[0]
     out = dict(per[0])
     out["metrics"], out["max_location"] = _worst_over_cars(
-        [r["metrics"] for r in per], [r["max_location"] for r in per], built.car_names
+        [r["metrics"] for r in per], [r["max_location"] for r in per], sol.car_names
     )
     lifts = [r["wheel_lift_time_s"] for r in per if r["wheel_lift_time_s"] is not None]
     out["wheel_lift_time_s"] = min(lifts) if lifts else None
-    out["per_car"] = {name: r["metrics"] for name, r in zip(built.car_names, per, strict=True)}
+    out["per_car"] = {name: r["metrics"] for name, r in zip(sol.car_names, per, strict=True)}
     return out
 
 
-def _stop(built, sc: Scenario, ok: bool, simulated: float, forces: dict) -> tuple[str, str] | None:
+def _stop(sol: Solution, sc: Scenario) -> tuple[str, str] | None:
     """Why a run ended early (status, reason), or None: a stop rule, the solver, or forces that diverged."""
-    stop = built.status["stop"]
-    if stop is None and not ok:
+    stop, P, simulated = sol.stop, sol.forces["P"], sol.simulated_time_s
+    if stop is None and not sol.solver_ok:
         stop = ("solver_failed", "exudyn SolveDynamic reported failure")
     if stop is None and simulated < sc.solver.end_time - 2 * sc.solver.step:
         stop = ("solver_failed", f"stopped at t = {simulated:.3f} s")
-    if stop is None and not np.all(np.isfinite(forces["P"])):
+    if stop is None and not np.all(np.isfinite(P)):
         stop = ("diverged", "non-finite wheel forces")
-    if stop is None and np.nanmax(np.abs(forces["P"])) > 50 * built.static_wheel_load:
-        stop = ("diverged", f"vertical wheel force {np.nanmax(forces['P']) / 1e3:.0f} kN exceeds 50 static wheel loads")
+    if stop is None and np.nanmax(np.abs(P)) > 50 * sol.static_wheel_load:
+        stop = ("diverged", f"vertical wheel force {np.nanmax(P) / 1e3:.0f} kN exceeds 50 static wheel loads")
     return stop
 
 
-def _history(built, sc: Scenario, t: np.ndarray, q: np.ndarray, forces: dict, v_train: np.ndarray) -> dict:
+def _history(sol: Solution, sc: Scenario, v_train: np.ndarray) -> dict:
     """The run's time histories at the output rate (SI): the train's speed, every wheel's P, Q, X,
     the car bodies' and bogie frames' motions and accelerations, and P, Q at the solver's steps."""
-    mbs = built.mbs
-    cb_qs = _stored(mbs, built.sensors["cb_q"])
-    cb_as = _stored(mbs, built.sensors["cb_a"])
-    cb_q, cb_a = cb_qs[0], cb_as[0]
-    bg_q = _stored(mbs, built.sensors["bg_q"])
-    bg_a = _stored(mbs, built.sensors["bg_a"])
+    t, q, forces = sol.t, sol.wheelset_q, sol.forces
+    cb_q, cb_a, bg_q, bg_a = sol.carbody_q, sol.carbody_a, sol.bogie_q, sol.bogie_a
     t_out = np.arange(0.0, t[-1] + 1e-12, 1.0 / sc.solver.output_rate)
     idx = np.clip(np.searchsorted(t, t_out), 0, t.size - 1)
     return {
@@ -210,30 +190,55 @@ def _history(built, sc: Scenario, t: np.ndarray, q: np.ndarray, forces: dict, v_
         "P": forces["P"][:, idx],
         "Q": forces["Q"][:, idx],
         "X": forces["X"][:, idx],
-        "carbody_lateral_acceleration": cb_a[idx, 2],
-        "carbody_roll": cb_q[idx, 4],
-        "carbody_lateral": cb_q[idx, 2],
-        "wheelset_lateral": q[:, idx, 2],
-        "wheelset_vertical": q[:, idx, 3],
-        "wheelset_roll": q[:, idx, 4],
-        "wheelset_yaw": q[:, idx, 6],
-        "bogie_lateral": bg_q[:, idx, 2],
-        "bogie_yaw": bg_q[:, idx, 6],
-        "bogie_lateral_acceleration": bg_a[:, idx, 2],
+        "carbody_lateral_acceleration": cb_a[0][idx, 1],
+        "carbody_roll": cb_q[0][idx, 3],
+        "carbody_lateral": cb_q[0][idx, 1],
+        "wheelset_lateral": q[:, idx, 1],
+        "wheelset_vertical": q[:, idx, 2],
+        "wheelset_roll": q[:, idx, 3],
+        "wheelset_yaw": q[:, idx, 5],
+        "bogie_lateral": bg_q[:, idx, 1],
+        "bogie_yaw": bg_q[:, idx, 5],
+        "bogie_lateral_acceleration": bg_a[:, idx, 1],
         "carbody_per_car": {
             name: {
-                "lateral_acceleration": cb_as[i][idx, 2],
-                "roll": cb_qs[i][idx, 4],
-                "pitch": cb_qs[i][idx, 5],
-                "yaw": cb_qs[i][idx, 6],
-                "longitudinal": cb_qs[i][idx, 1],
+                "lateral_acceleration": cb_a[i][idx, 1],
+                "roll": cb_q[i][idx, 3],
+                "pitch": cb_q[i][idx, 4],
+                "yaw": cb_q[i][idx, 5],
+                "longitudinal": cb_q[i][idx, 0],
             }
-            for i, name in enumerate(built.car_names)
+            for i, name in enumerate(sol.car_names)
         },
         "t_solver": t,
         "P_solver": forces["P"],
         "Q_solver": forces["Q"],
     }
+
+
+def _post_process(sol: Solution, sc: Scenario, history: bool) -> dict:
+    """A Solution's result fields: how the run ended, the metrics of every discipline (where the run
+    has them), the static wheel load, the train's speed under a drive and, with ``history``, the
+    time histories."""
+    t = sol.t
+    out: dict = {"simulated_time_s": sol.simulated_time_s}
+    stop = _stop(sol, sc)
+    if stop is not None:
+        out["status"], out["reason"] = stop
+    if (stop is None or stop[0] in STOPS_WITH_METRICS) and t.size > 10:
+        out.update(_metrics(sol, sc))
+        extra, where, per_car = _disciplines(sol, sc)
+        out["metrics"].update(extra)
+        out["max_location"].update(where)
+        for car, m in per_car.items():
+            out["per_car"][car].update(m)
+    out["static_wheel_load_kN"] = sol.static_wheel_load / 1e3
+    v_train = sol.train_speed() if t.size else np.array([sc.speed])
+    if sc.drive is not None and t.size > 1:
+        out["train_speed_kmh"] = {"start": float(v_train[0] * 3.6), "end": float(v_train[-1] * 3.6)}
+    if history:
+        out["history"] = _history(sol, sc, v_train)
+    return out
 
 
 def simulate(scenario: Scenario, design_si: dict[str, float] | None = None, *, history: bool = False) -> SimResult:
@@ -245,7 +250,7 @@ def simulate(scenario: Scenario, design_si: dict[str, float] | None = None, *, h
     t [s], the train's speed [m/s], P and Q of every wheel [N], carbody lateral acceleration [m/s²]
     and roll [rad]).
     """
-    from .model import build, release, solver_settings  # exudyn-heavy import kept local
+    from .model import build, release  # exudyn-heavy import kept local
 
     t0, c0 = time.perf_counter(), time.process_time()
     sc = scenario
@@ -265,40 +270,13 @@ def simulate(scenario: Scenario, design_si: dict[str, float] | None = None, *, h
         exu.config.printToConsole = False  # exudyn's warnings (user-function allocation, inertia) would mix into --json
         try:
             built = build(sc)
-            settings = solver_settings(sc)
-            try:
-                ok = built.mbs.SolveDynamic(settings)
-            except Exception as exc:  # exudyn raises on Newton failure
-                ok = False
-                built.status.setdefault("stop", None)
-                if built.status["stop"] is None:
-                    built.status["stop"] = ("solver_failed", f"{type(exc).__name__}: {exc}".strip()[:500])
+            sol = solve(built, sc)
         finally:
             exu.config.printToConsole = True
-        mbs = built.mbs
-        q = _stored(mbs, built.sensors["ws_q"])
-        qd = _stored(mbs, built.sensors["ws_v"])
-        t = q[0, :, 0]
-        out["simulated_time_s"] = float(t[-1]) if t.size else 0.0
-        spind = _stored(mbs, built.sensors["spin_v"])[:, :, 1] if built.spin_nodes else None
-        forces = wheel_forces(built, t, q[:, :, 1:], qd[:, :, 1:], spind)
-        stop = _stop(built, sc, ok, out["simulated_time_s"], forces)
-        if stop is not None:
-            out["status"], out["reason"] = stop
-        if stop is None or stop[0] in STOPS_WITH_METRICS:
-            if t.size > 10:
-                out.update(_metrics(built, sc, forces, t, q))
-                extra, where, per_car = _disciplines(built, sc, t, forces)
-                out["metrics"].update(extra)
-                out["max_location"].update(where)
-                for car, m in per_car.items():
-                    out["per_car"][car].update(m)
-        out["static_wheel_load_kN"] = built.static_wheel_load / 1e3
-        v_train = train_speed(built, t, qd[:, :, 1:]) if t.size else np.array([sc.speed])
-        if sc.drive is not None and t.size > 1:
-            out["train_speed_kmh"] = {"start": float(v_train[0] * 3.6), "end": float(v_train[-1] * 3.6)}
-        if history:
-            out["history"] = _history(built, sc, t, q, forces, v_train)
+        release(built)
+        built = None
+        out["simulated_time_s"] = sol.simulated_time_s
+        out.update(_post_process(sol, sc, history))
     except Exception as exc:  # never kill a batch
         out["status"] = "error"
         out["reason"] = f"{type(exc).__name__}: {exc}\n{traceback.format_exc(limit=3)}"[:2000]

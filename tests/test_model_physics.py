@@ -173,3 +173,26 @@ def test_a_released_system_leaves_nothing_behind_in_the_worker():
         gc.collect()
         alive[rel] = ref() is not None
     assert alive == {False: True, True: False}
+
+
+def test_a_solution_carries_what_post_processing_needs_after_the_system_is_freed():
+    """The solver step returns a typed Solution read before the exudyn system is released; post-
+    processing it afterwards gives simulate's own result, and its states obey the weight balance:
+    the wheels carry the vehicle's weight and the car body's vertical acceleration dies out."""
+    from sim.model import build, release
+    from sim.simulate import _post_process
+    from sim.solution import solve
+
+    sc = scenario(SMOOTH, NO_WIND, "scenario.solver.end_time=1 s")
+    built = build(sc)
+    sol = solve(built, sc)
+    release(built)
+    assert sol.stop is None and sol.solver_ok and sol.simulated_time_s == pytest.approx(1.0)
+    n = sol.t.size
+    assert sol.wheelset_q.shape == (4, n, 6) and sol.carbody_a.shape == (1, n, 6) and sol.bogie_q.shape == (2, n, 6)
+    late = sol.t > 0.5
+    assert sol.forces["P"][:, late].sum(axis=0).mean() == pytest.approx(_mass(sc) * G, rel=1e-4)
+    assert np.abs(sol.carbody_a[0, late, 2]).max() < 0.05  # [m/s²]: at rest vertically
+    direct = simulate(sc)
+    post = _post_process(sol, sc, history=False)
+    assert post["metrics"] == direct.metrics and post["max_location"] == direct.max_location
