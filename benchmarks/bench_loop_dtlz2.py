@@ -113,7 +113,7 @@ def run(
     )
     out, met, c = {}, None, 0
     while True:
-        model = create(s, space.names, [f"f{i}" for i in range(5)], prob.lower, prob.upper).fit(X, Y)
+        model = create(s, space.names, [f"f{i}" for i in range(5)], space.cube).fit(X, Y)
         front = optimise_on(model, prob.space, np.full(5, 3.0), ls, c, X_train=X, Y_train=Y)
         n = len(X)
         for mark in (300, budget):  # the front of the surrogate trained on the first `mark` evaluations

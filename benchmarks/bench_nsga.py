@@ -32,7 +32,7 @@ def main() -> None:
     prob = ShiftedProblem("dtlz2", 9, 5)
     X = np.random.default_rng(0).uniform(prob.lower, prob.upper, (200, 9))
     s = Settings(kind="paper_mlp", hidden=[64, 48, 32], epochs=500, seed=1, output_scales={})
-    model = create(s, [f"x{i}" for i in range(9)], [f"f{i}" for i in range(5)], prob.lower, prob.upper)
+    model = create(s, prob.space.names, [f"f{i}" for i in range(5)], prob.space.cube)
     model.fit(X, prob(X))
     import torch
 

@@ -65,7 +65,7 @@ def store_loop(seed: int, ensemble: int, store: Path) -> None:
     )
     c = 0
     while True:
-        model = create(s, space.names, [f"f{i}" for i in range(5)], prob.lower, prob.upper).fit(X, Y)
+        model = create(s, space.names, [f"f{i}" for i in range(5)], space.cube).fit(X, Y)
         front = optimise_on(model, prob.space, LIMITS, ls, c, X_train=X, Y_train=Y)
         if len(X) in MARKS:
             path = store / f"e{ensemble}_s{seed}_{len(X)}.pkl"

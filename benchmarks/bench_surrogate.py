@@ -20,6 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from pipeline.config import SurrogateSpec  # noqa: E402
+from sampling.designspace import DesignSpace  # noqa: E402
 from sim.metrics import METRIC_KEYS  # noqa: E402
 from surrogate.model import create  # noqa: E402
 from surrogate.quality import cross_validate  # noqa: E402
@@ -33,7 +34,7 @@ def stored(run_dir: Path):
     X, Y = training_data(study)
     sp = study.space
     study.store.close()
-    return X, Y, sp.names, sp.lower, sp.upper
+    return X, Y, sp.names, sp.cube  # the study's own cube, log-scaled variables in log space
 
 
 def synthetic(n=200, seed=0):
@@ -41,7 +42,7 @@ def synthetic(n=200, seed=0):
     X = np.random.default_rng(seed).uniform(lo, hi, (n, 9))
     b = 0.3 + 0.1 * np.sin(3 * X[:, 0]) + 0.05 * X[:, 1] * X[:, 8] + 0.02 * X[:, 2:5].sum(axis=1)
     Y = np.stack([b, 90 + 15 * b, 0.4 * (1 + b), 30 + 8 * X[:, 6] ** 2, 0.35 + 0.1 * X[:, 7]], axis=1)
-    return X, Y, [f"x{i}" for i in range(9)], lo, hi
+    return X, Y, [f"x{i}" for i in range(9)], DesignSpace.box(lo, hi).cube
 
 
 def main() -> None:
@@ -49,7 +50,7 @@ def main() -> None:
     ap.add_argument("--run-dir", type=Path)
     ap.add_argument("--folds", type=int, default=5)
     args = ap.parse_args()
-    X, Y, names, lo, hi = stored(args.run_dir) if args.run_dir else synthetic()
+    X, Y, names, cube = stored(args.run_dir) if args.run_dir else synthetic()
     print(
         f"data: {'run ' + str(args.run_dir) if args.run_dir else 'synthetic stand-in'}, {len(X)} samples, "
         f"{args.folds}-fold CV"
@@ -68,13 +69,13 @@ def main() -> None:
     print(f"{'':32s}{header}")
     for label, s in variants.items():
         t0 = time.perf_counter()
-        q = cross_validate(lambda s=s: create(s, names, list(METRIC_KEYS), lo, hi), X, Y, args.folds, seed=1)
+        q = cross_validate(lambda s=s: create(s, names, list(METRIC_KEYS), cube), X, Y, args.folds, seed=1)
         wall = time.perf_counter() - t0
         r2 = "".join(f"{q['r2'][k]:16.3f}" for k in METRIC_KEYS)
         mre = "".join(f"{q['mean_relative_error_pct'][k]:15.2f}%" for k in METRIC_KEYS)
         print(f"{label + ' R²':32s}{r2}\n{label + ' mean rel. error':32s}{mre}   ({wall:.0f} s)")
-    m = create(variants["paper MLP"], names, list(METRIC_KEYS), lo, hi).fit(X, Y)
-    Xb = np.random.default_rng(3).uniform(lo, hi, (100_000, len(lo)))
+    m = create(variants["paper MLP"], names, list(METRIC_KEYS), cube).fit(X, Y)
+    Xb = np.random.default_rng(3).uniform(cube.lower, cube.upper, (100_000, len(cube.lower)))
     import torch
 
     torch.set_num_threads(1)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sampling.designspace import DesignSpace, Variable
+from sampling.designspace import DesignSpace
 
 
 class ShiftedProblem:
@@ -21,9 +21,7 @@ class ShiftedProblem:
         self.problem = get_problem(name, n_var=n_var, n_obj=n_obj)
         self.shift = shift
         self.lower, self.upper = self.problem.xl.astype(float), self.problem.xu.astype(float)
-        bounds = enumerate(zip(self.lower, self.upper, strict=True))
-        # dimensionless variables in the problem's box, the benchmark at its centre
-        self.space = DesignSpace(tuple(Variable(f"x{i}", "-", lo, hi, (lo + hi) / 2) for i, (lo, hi) in bounds))
+        self.space = DesignSpace.box(self.lower, self.upper)  # the benchmark at the box's centre
         self.calls = 0
 
     def __call__(self, X: np.ndarray, *, origin: str = "", cycle: int | None = None) -> np.ndarray:

@@ -23,8 +23,6 @@ from sampling.realisations import RobustSpec
 from sim.errors import InputError
 from sim.metrics import ALL_KEYS, METRIC_KEYS
 from sim.params import (
-    DESIGN_FIELDS,
-    TRAIN_DESIGN_FIELDS,
     Drive,
     Postprocess,
     Scenario,
@@ -271,18 +269,6 @@ class Experiment(Strict):
         "the chosen design against the benchmark on verify_seeds never used to train or choose; "
         "None: one realisation, the track file's seed (the paper)",
     )
-
-    @model_validator(mode="after")
-    def _design_names(self):
-        allowed = list(DESIGN_FIELDS) + list(TRAIN_DESIGN_FIELDS)
-        unknown = sorted(set(self.design_space) - set(allowed))
-        if unknown:
-            raise ValueError(f"design_space: unknown variables {unknown}; allowed {allowed}")
-        train_vars = sorted(set(self.design_space) & set(TRAIN_DESIGN_FIELDS))
-        couplings = self.scenario.train.couplings if self.scenario.train is not None else []
-        if train_vars and not any(c.kind == "ivs" for c in couplings):
-            raise ValueError(f"design_space: {train_vars} need scenario.train with ivs couplings")
-        return self
 
     def build_scenario(self) -> Scenario:
         s = self.scenario
@@ -553,7 +539,7 @@ def load(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> Loade
         exp.build_scenario()
     except ValidationError as exc:
         raise ConfigError(_format(exc, path, {})) from None
-    _check_benchmark_is_the_vehicle(exp, path, sources.get(("scenario", "vehicle")))
+    _check_design_space(exp, path, sources.get(("scenario", "vehicle")))
     resolved = copy.deepcopy(data)
     cases: list[tuple[str, Scenario]] = []
     if cases_raw is not None:
@@ -572,7 +558,7 @@ def load(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> Loade
                 sc = case_exp.build_scenario()
             except ValidationError as exc:
                 raise ConfigError(f"load case {name!r}: " + _format(exc, path, case_sources)) from None
-            _check_benchmark_is_the_vehicle(case_exp, path, case_sources.get(("scenario", "vehicle")))
+            _check_design_space(case_exp, path, case_sources.get(("scenario", "vehicle")))
             cases.append((name, sc))
     own = [c["name"] for c in cases_raw or () if not c.get("safety", True)]
     case_seeds = [(c["name"], c["realisations"]) for c in cases_raw or () if c.get("realisations") is not None]
@@ -623,11 +609,13 @@ def _check_constraints(loaded: Loaded, path: Path) -> None:
             )
 
 
-def _check_benchmark_is_the_vehicle(exp: Experiment, path: Path, vehicle_file: Path | None) -> None:
-    """The design space's benchmark must be the vehicle's own suspension (the design space checks)."""
+def _check_design_space(exp: Experiment, path: Path, vehicle_file: Path | None) -> None:
+    """The design space against the model it designs (the design space checks, DesignSpace.check_model)."""
     try:
-        exp.design_space_obj().check_benchmark(exp.scenario.vehicle)
+        exp.design_space_obj().check_model(exp.scenario)
     except DesignError as exc:
+        if str(exc).startswith("design_space:"):
+            raise ConfigError(f"{path}: {exc}") from None
         where = vehicle_file or f"{path} (scenario.vehicle)"
         raise ConfigError(
             f"{path}: {exc} ({where}, {exp.scenario.vehicle.name!r})\nset design_space.<name>.benchmark to the "

@@ -293,13 +293,13 @@ def surrogate_settings(study: Study) -> Settings:
 
 def make_surrogate(study: Study) -> Surrogate:
     sp = study.space
-    return surrogates.create(surrogate_settings(study), sp.names, study.outputs, sp.lower, sp.upper, sp.log)
+    return surrogates.create(surrogate_settings(study), sp.names, study.outputs, sp.cube)
 
 
 def load_surrogate(study: Study, path: Path) -> Surrogate:
     """A surrogate stored by this study, checked against its design space."""
     sp = study.space
-    return surrogates.load(path, names_in=sp.names, lower=sp.lower, upper=sp.upper, log=sp.log)
+    return surrogates.load(path, names_in=sp.names, cube=sp.cube)
 
 
 def stage_train(study: Study, cycle: int | None = None) -> dict:

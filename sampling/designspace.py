@@ -23,6 +23,59 @@ class DesignError(InputError):
 
 
 @dataclass(frozen=True)
+class UnitCube:
+    """Design units (n, d) <-> unit cube, per variable linear or (``log``) logarithmic."""
+
+    lower: np.ndarray
+    upper: np.ndarray
+    log: np.ndarray | None = None  # (d,) bool; None: every variable linear
+
+    def __post_init__(self):
+        lo, hi = np.asarray(self.lower, dtype=float), np.asarray(self.upper, dtype=float)
+        log = np.zeros(len(lo), bool) if self.log is None else np.asarray(self.log, dtype=bool)
+        if lo.shape != hi.shape or log.shape != lo.shape:
+            raise DesignError(f"unit cube: lower {lo.shape}, upper {hi.shape} and log {log.shape} differ in shape")
+        if np.any(hi <= lo):
+            raise DesignError(f"unit cube: every upper bound must exceed its lower bound, got {lo} .. {hi}")
+        if np.any(log & (lo <= 0)):
+            raise DesignError(f"unit cube: a log-scaled variable needs a positive lower bound, got {lo[log]}")
+        object.__setattr__(self, "lower", lo)
+        object.__setattr__(self, "upper", hi)
+        object.__setattr__(self, "log", log)
+
+    def warped_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """The bounds in the warped coordinates (log of the bound where ``log``)."""
+        return np.where(self.log, np.log(np.where(self.log, self.lower, 1.0)), self.lower), np.where(
+            self.log, np.log(np.where(self.log, self.upper, 1.0)), self.upper
+        )
+
+    def to_unit(self, x: np.ndarray) -> np.ndarray:
+        x = np.array(np.atleast_2d(x), dtype=float)
+        if self.log.any():
+            x[:, self.log] = np.log(x[:, self.log])
+        a, b = self.warped_bounds()
+        return (x - a) / (b - a)
+
+    def from_unit(self, u: np.ndarray) -> np.ndarray:
+        a, b = self.warped_bounds()
+        x = a + np.atleast_2d(np.asarray(u, dtype=float)) * (b - a)
+        if self.log.any():
+            x[:, self.log] = np.exp(x[:, self.log])
+        return x
+
+    def to_dict(self) -> dict:
+        return {"lower": self.lower.tolist(), "upper": self.upper.tolist(), "log": self.log.tolist()}
+
+    def same_as(self, other: UnitCube) -> bool:
+        return (
+            self.lower.shape == other.lower.shape
+            and np.allclose(self.lower, other.lower)
+            and np.allclose(self.upper, other.upper)
+            and np.array_equal(self.log, other.log)
+        )
+
+
+@dataclass(frozen=True)
 class Variable:
     name: str
     unit: str
@@ -35,6 +88,18 @@ class Variable:
 @dataclass(frozen=True)
 class DesignSpace:
     variables: tuple[Variable, ...]
+
+    @classmethod
+    def box(cls, lower, upper, log=None, names=None) -> DesignSpace:
+        """Dimensionless variables (``x0``, ``x1``, … unless ``names``) in the box ``lower``..``upper``
+        (``log``: per variable), the benchmark at the box's centre (a test problem's space)."""
+        lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+        log = np.zeros(len(lo), bool) if log is None else np.asarray(log, dtype=bool)
+        names = [f"x{i}" for i in range(len(lo))] if names is None else list(names)
+        return cls(tuple(
+            Variable(n, "-", float(a), float(b), float(np.sqrt(a * b) if g else (a + b) / 2), bool(g))
+            for n, a, b, g in zip(names, lo, hi, log, strict=True)
+        ))  # fmt: skip
 
     @property
     def names(self) -> list[str]:
@@ -72,19 +137,29 @@ class DesignSpace:
             self.check(x)
         return x
 
-    def check_benchmark(self, vehicle) -> None:
-        """The benchmark is the vehicle's own suspension: ``--design benchmark`` and a study's
-        benchmark run simulate the design space's values, so a vehicle (sim.params.Vehicle) that
-        says otherwise is refused (:class:`DesignError` naming each variable and both values),
-        never simulated as a hybrid of the two."""
-        from sim.params import DESIGN_FIELDS
+    def check_model(self, scenario) -> None:
+        """The space against the model it designs (a sim.params.Scenario), :class:`DesignError` naming
+        what disagrees: every variable must be one the model can set (sim.params.DESIGN_FIELDS, and
+        TRAIN_DESIGN_FIELDS where the train has ivs couplings), and the benchmark must be the
+        vehicle's own suspension: ``--design benchmark`` and a study's benchmark run simulate the
+        design space's values, so a vehicle that says otherwise is refused, never simulated as a
+        hybrid of the two."""
+        from sim.params import DESIGN_FIELDS, TRAIN_DESIGN_FIELDS
 
+        allowed = list(DESIGN_FIELDS) + list(TRAIN_DESIGN_FIELDS)
+        unknown = sorted(set(self.names) - set(allowed))
+        if unknown:
+            raise DesignError(f"design_space: unknown variables {unknown}; allowed {allowed}")
+        train_vars = sorted(set(self.names) & set(TRAIN_DESIGN_FIELDS))
+        couplings = scenario.train.couplings if scenario.train is not None else []
+        if train_vars and not any(c.kind == "ivs" for c in couplings):
+            raise DesignError(f"design_space: {train_vars} need scenario.train with ivs couplings")
         bad = []
         for v in self.variables:
             if v.name not in DESIGN_FIELDS:
                 continue
             group, field = DESIGN_FIELDS[v.name]
-            own = float(getattr(getattr(vehicle, group), field)) / factor(v.unit)
+            own = float(getattr(getattr(scenario.vehicle, group), field)) / factor(v.unit)
             if not math.isclose(own, v.benchmark, rel_tol=1e-6, abs_tol=1e-12):
                 bad.append(
                     f"{v.name}: design_space.{v.name}.benchmark = {v.benchmark:g} {v.unit}, the vehicle's {own:g}"
@@ -123,25 +198,19 @@ class DesignSpace:
         """``{name: SI value}`` for a design vector ``x`` (d,) in design units."""
         return {v.name: float(xi) * factor(v.unit) for v, xi in zip(self.variables, x, strict=True)}
 
+    @property
+    def cube(self) -> UnitCube:
+        """The space's unit cube (log-scaled variables in log space): the one the sampler draws in,
+        the optimiser measures distances in and the surrogate models in."""
+        return UnitCube(self.lower, self.upper, self.log)
+
     def to_unit(self, x: np.ndarray) -> np.ndarray:
         """Map designs (n, d) to the unit cube (log-scaled variables in log space)."""
-        x = np.atleast_2d(np.asarray(x, dtype=float))
-        lo, hi = self.lower, self.upper
-        out = (x - lo) / (hi - lo)
-        for j, v in enumerate(self.variables):
-            if v.log:
-                out[:, j] = (np.log(x[:, j]) - np.log(lo[j])) / (np.log(hi[j]) - np.log(lo[j]))
-        return out
+        return self.cube.to_unit(x)
 
     def from_unit(self, u: np.ndarray) -> np.ndarray:
         """Inverse of :meth:`to_unit`: unit-cube points (n, d) to design units."""
-        u = np.atleast_2d(np.asarray(u, dtype=float))
-        lo, hi = self.lower, self.upper
-        out = lo + u * (hi - lo)
-        for j, v in enumerate(self.variables):
-            if v.log:
-                out[:, j] = np.exp(np.log(lo[j]) + u[:, j] * (np.log(hi[j]) - np.log(lo[j])))
-        return out
+        return self.cube.from_unit(u)
 
     def read_design(self, spec: str) -> np.ndarray:
         """``'benchmark'`` or a JSON file ``{name: value}`` (design units) -> (d,) vector."""

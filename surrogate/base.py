@@ -16,7 +16,7 @@ from typing import Protocol
 import numpy as np
 
 from .settings import Settings
-from .transforms import OutputChain, UnitCube
+from .transforms import OutputChain
 
 FORMAT = 2  # stored-model format: 2 = named output transforms and the input's log mask (2026-12-17)
 
@@ -33,11 +33,25 @@ class SurrogateFitError(RuntimeError):
     bad_input = True
 
 
+class Cube(Protocol):
+    """The design space's unit cube the surrogate models in, given to it by the design space
+    (``sampling.designspace.DesignSpace.cube``): bounds (d,), the log mask (d,) and the maps."""
+
+    lower: np.ndarray
+    upper: np.ndarray
+    log: np.ndarray
+
+    def warped_bounds(self) -> tuple[np.ndarray, np.ndarray]: ...
+    def to_unit(self, x: np.ndarray) -> np.ndarray: ...
+    def from_unit(self, u: np.ndarray) -> np.ndarray: ...
+    def to_dict(self) -> dict: ...
+
+
 class Surrogate(Protocol):
     settings: Settings
     names_in: list[str]
     names_out: list[str]
-    cube: UnitCube
+    cube: Cube
 
     def fit(self, X: np.ndarray, Y: np.ndarray, weights: np.ndarray | None = None) -> Surrogate: ...
     def predict(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]: ...
@@ -48,11 +62,13 @@ class Surrogate(Protocol):
 class SurrogateBase:
     """Names, the input cube and the output chain; the checks and metadata every kind stores."""
 
-    def __init__(self, settings: Settings, names_in, names_out, lower, upper, log=None):
+    def __init__(self, settings: Settings, names_in, names_out, cube: Cube):
         self.settings = settings
         self.names_in = list(names_in)
         self.names_out = list(names_out)
-        self.cube = UnitCube(lower, upper, log)
+        if len(cube.lower) != len(self.names_in):
+            raise ValueError(f"unit cube of {len(cube.lower)} variables for inputs {self.names_in}")
+        self.cube = cube
 
     @property
     def lower(self) -> np.ndarray:
@@ -125,22 +141,27 @@ class SurrogateBase:
         }
 
     @classmethod
-    def restored(cls, meta: dict, path: Path, names_in, lower, upper, log=None):
-        """An unfitted model of this kind from stored ``meta``, checked against the design space."""
+    def restored(cls, meta: dict, path: Path, names_in, cube: Cube):
+        """An unfitted model of this kind from stored ``meta``, checked against the design space's
+        names and ``cube``."""
         if meta.get("format") != FORMAT:
             raise ModelMismatchError(
                 f"{path}: stored in surrogate format {meta.get('format', 1)}, this version reads format {FORMAT}; "
                 "retrain it (crosswind train)"
             )
-        want = UnitCube(lower, upper, log)
-        have = UnitCube(meta["lower"], meta["upper"], meta["log"])
-        if meta["names_in"] != list(names_in) or not have.same_as(want):
+        want = cube.to_dict()
+        same = len(meta["lower"]) == len(want["lower"]) and (
+            np.allclose(meta["lower"], want["lower"])
+            and np.allclose(meta["upper"], want["upper"])
+            and list(meta["log"]) == list(want["log"])
+        )
+        if meta["names_in"] != list(names_in) or not same:
             raise ModelMismatchError(
                 f"{path}: surrogate was trained for variables {meta['names_in']} with bounds "
                 f"{meta['lower']}..{meta['upper']} (log {meta['log']}), not for {list(names_in)} "
-                f"{want.lower.tolist()}..{want.upper.tolist()} (log {want.log.tolist()})"
+                f"{want['lower']}..{want['upper']} (log {want['log']})"
             )
-        obj = cls(Settings(**meta["settings"]), meta["names_in"], meta["names_out"], have.lower, have.upper, have.log)
+        obj = cls(Settings(**meta["settings"]), meta["names_in"], meta["names_out"], cube)
         obj.n_train_ = meta["n_train"]
         obj.outputs = OutputChain.from_list(meta["outputs"])
         obj.meta_ = meta

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .base import SurrogateBase, SurrogateFitError
+from .base import Cube, SurrogateBase, SurrogateFitError
 
 # diagonal jitter tried in turn when a GP's kernel matrix is not positive definite (in the units of
 # the normalised outputs, whose variance is 1): sklearn's default first, then larger
@@ -91,8 +91,8 @@ class GPSurrogate(SurrogateBase):
         return path
 
     @classmethod
-    def read(cls, path: Path, names_in, lower, upper, log=None) -> GPSurrogate:
+    def read(cls, path: Path, names_in, cube: Cube) -> GPSurrogate:
         blob = pickle.loads(path.read_bytes())
-        obj = cls.restored(blob["meta"], path, names_in, lower, upper, log)
+        obj = cls.restored(blob["meta"], path, names_in, cube)
         obj.gps_ = blob["gps"]
         return obj

@@ -15,9 +15,8 @@ import numpy as np
 import torch
 from torch import nn
 
-from .base import SurrogateBase
+from .base import Cube, SurrogateBase
 from .settings import Settings
-from .transforms import UnitCube
 
 ACTIVATIONS = {"tanh": nn.Tanh, "softplus": nn.Softplus, "sigmoid": nn.Sigmoid, "relu": nn.ReLU, "silu": nn.SiLU}
 
@@ -25,7 +24,7 @@ ACTIVATIONS = {"tanh": nn.Tanh, "softplus": nn.Softplus, "sigmoid": nn.Sigmoid, 
 class MLP(nn.Module):
     """x (n, d) in design units -> y (n, m) network targets."""
 
-    def __init__(self, d_out: int, hidden: list[int], activations: list[str], cube: UnitCube):
+    def __init__(self, d_out: int, hidden: list[int], activations: list[str], cube: Cube):
         super().__init__()
         layers: list[nn.Module] = []
         width = len(cube.lower)
@@ -48,7 +47,7 @@ class MLP(nn.Module):
 
 
 def train_network(
-    x: np.ndarray, t: np.ndarray, s: Settings, seed: int, cube: UnitCube, weights: np.ndarray | None = None
+    x: np.ndarray, t: np.ndarray, s: Settings, seed: int, cube: Cube, weights: np.ndarray | None = None
 ) -> tuple[MLP, dict]:
     """One network on designs x (n, d) and targets t (n, m): RMSprop, MSE (each sample's squared
     error times its weight (n,), e.g. the realisations behind its target, when given), early stopping
@@ -127,9 +126,9 @@ class NetworkSurrogate(SurrogateBase):
         return path
 
     @classmethod
-    def read(cls, path: Path, names_in, lower, upper, log=None) -> NetworkSurrogate:
+    def read(cls, path: Path, names_in, cube: Cube) -> NetworkSurrogate:
         blob = torch.load(path, weights_only=True)
-        obj = cls.restored(blob["meta"], path, names_in, lower, upper, log)
+        obj = cls.restored(blob["meta"], path, names_in, cube)
         s = obj.settings
         obj.members_ = []
         for sd in blob["members"]:

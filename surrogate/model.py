@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .base import FORMAT, ModelMismatchError, Surrogate, SurrogateFitError
+from .base import FORMAT, Cube, ModelMismatchError, Surrogate, SurrogateFitError
 from .gp import GP_ALPHA_LADDER, GPSurrogate, condition_gp
 from .mlp import NetworkSurrogate
 from .settings import Settings
@@ -15,6 +15,7 @@ KINDS = {"paper_mlp": NetworkSurrogate, "ensemble": NetworkSurrogate, "gp": GPSu
 
 __all__ = [
     "FORMAT",
+    "Cube",
     "GP_ALPHA_LADDER",
     "KINDS",
     "ModelMismatchError",
@@ -27,16 +28,17 @@ __all__ = [
 ]
 
 
-def create(settings: Settings, names_in, names_out, lower, upper, log=None) -> Surrogate:
-    """An unfitted surrogate of ``settings.kind`` from inputs ``names_in`` with bounds
-    ``lower``..``upper`` (d,) (``log`` (d,) bool: modelled in log space) to outputs ``names_out``."""
+def create(settings: Settings, names_in, names_out, cube: Cube) -> Surrogate:
+    """An unfitted surrogate of ``settings.kind`` from inputs ``names_in``, modelled in the design
+    space's unit ``cube`` (:class:`surrogate.base.Cube`), to outputs ``names_out``."""
     if settings.kind not in KINDS:
         raise ValueError(f"surrogate kind {settings.kind!r}: allowed {sorted(KINDS)}")
-    return KINDS[settings.kind](settings, names_in, names_out, lower, upper, log)
+    return KINDS[settings.kind](settings, names_in, names_out, cube)
 
 
-def load(path: str | Path, *, names_in, lower, upper, log=None) -> Surrogate:
-    """A stored surrogate (``.gp.pkl``: a GP, otherwise networks), checked against the design space."""
+def load(path: str | Path, *, names_in, cube: Cube) -> Surrogate:
+    """A stored surrogate (``.gp.pkl``: a GP, otherwise networks), checked against the design
+    space's names and unit ``cube``."""
     path = Path(path)
     kind = GPSurrogate if path.name.endswith(".gp.pkl") else NetworkSurrogate
-    return kind.read(path, names_in, lower, upper, log)
+    return kind.read(path, names_in, cube)

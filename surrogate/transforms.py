@@ -1,7 +1,7 @@
 """The surrogate's input and output transforms, each with its inverse written once.
 
-Inputs (:class:`UnitCube`): design units to the unit cube of the design space's bounds, a
-log-scaled variable in log space, so it is modelled as it is sampled.
+Inputs: the surrogate receives its unit cube from the design space (:class:`surrogate.base.Cube`;
+the design space's own, ``sampling.designspace.UnitCube``), so it models a design as it was sampled.
 
 Outputs (:class:`OutputChain`): steps applied in order and undone in reverse — :class:`Cap`
 (a metric clipped, e.g. Q/P at 1.5: spikes as P -> 0 would wreck the fit; not invertible, so
@@ -12,64 +12,9 @@ carries a predictive spread through, to first order (d(e^u) = e^u du).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import numpy as np
 
 LOG_FLOOR = 1e-6  # log steps: y floored here so log(y) stays finite
-
-
-@dataclass(frozen=True)
-class UnitCube:
-    """Design units (n, d) <-> unit cube, per variable linear or (``log``) logarithmic."""
-
-    lower: np.ndarray
-    upper: np.ndarray
-    log: np.ndarray = field(default=None)  # (d,) bool; None: every variable linear
-
-    def __post_init__(self):
-        lo, hi = np.asarray(self.lower, dtype=float), np.asarray(self.upper, dtype=float)
-        log = np.zeros(len(lo), bool) if self.log is None else np.asarray(self.log, dtype=bool)
-        if lo.shape != hi.shape or log.shape != lo.shape:
-            raise ValueError(f"unit cube: lower {lo.shape}, upper {hi.shape} and log {log.shape} differ in shape")
-        if np.any(hi <= lo):
-            raise ValueError(f"unit cube: every upper bound must exceed its lower bound, got {lo} .. {hi}")
-        if np.any(log & (lo <= 0)):
-            raise ValueError(f"unit cube: a log-scaled variable needs a positive lower bound, got {lo[log]}")
-        object.__setattr__(self, "lower", lo)
-        object.__setattr__(self, "upper", hi)
-        object.__setattr__(self, "log", log)
-
-    def warped_bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        """The bounds in the warped coordinates (log of the bound where ``log``)."""
-        return np.where(self.log, np.log(np.where(self.log, self.lower, 1.0)), self.lower), np.where(
-            self.log, np.log(np.where(self.log, self.upper, 1.0)), self.upper
-        )
-
-    def to_unit(self, x: np.ndarray) -> np.ndarray:
-        x = np.array(np.atleast_2d(x), dtype=float)
-        if self.log.any():
-            x[:, self.log] = np.log(x[:, self.log])
-        a, b = self.warped_bounds()
-        return (x - a) / (b - a)
-
-    def from_unit(self, u: np.ndarray) -> np.ndarray:
-        a, b = self.warped_bounds()
-        x = a + np.atleast_2d(np.asarray(u, dtype=float)) * (b - a)
-        if self.log.any():
-            x[:, self.log] = np.exp(x[:, self.log])
-        return x
-
-    def to_dict(self) -> dict:
-        return {"lower": self.lower.tolist(), "upper": self.upper.tolist(), "log": self.log.tolist()}
-
-    def same_as(self, other: UnitCube) -> bool:
-        return (
-            self.lower.shape == other.lower.shape
-            and np.allclose(self.lower, other.lower)
-            and np.allclose(self.upper, other.upper)
-            and np.array_equal(self.log, other.log)
-        )
 
 
 class Cap:

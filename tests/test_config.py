@@ -33,7 +33,11 @@ def test_override_changes_a_field(quick_path):
         (["sampling.workers=zero"], ["sampling.workers", "'zero'", "integer"]),
         (["scenario.solver.step=2 kg"], ["solver.step", "is a mass, expected a time"]),
         (["scenario.track.friction=1.5"], ["straight_tbt3352.yaml", "friction", "1.5", "less than or equal to 1"]),
-        (["design_space.k9={unit: N/m, min: 1, max: 2, benchmark: 1.5}"], ["unknown variables ['k9']"]),
+        (["design_space.k9={unit: N/m, min: 1, max: 2, benchmark: 1.5}"], ["quick.yaml", "unknown variables ['k9']"]),
+        (
+            ["design_space.ivs_damper={unit: N*s/m, min: 1e4, max: 1e5, benchmark: 5e4}"],
+            ["quick.yaml", "design_space: ['ivs_damper'] need scenario.train with ivs couplings"],
+        ),
         (["scenario.nothing.x=1"], ["quick.yaml: scenario.nothing", "unknown key"]),
         (["scenario.speed.x=1"], ["'scenario.speed' is a value, not a section"]),
         (["optimiser.decision.confirm=0"], ["optimiser.decision.confirm", "0", "greater than or equal to 1"]),
@@ -70,7 +74,7 @@ def test_every_shipped_experiment_config_validates(quick_path):
         loaded = load(path)
         space = loaded.experiment.design_space_obj()
         for _, sc in loaded.scenarios:
-            space.check_benchmark(sc.vehicle)
+            space.check_model(sc)
 
 
 def test_a_design_cannot_bypass_the_schemas_bounds():

@@ -168,7 +168,7 @@ def _setup(max_cycles=6, fail_every=0):
         st = Settings(
             kind="paper_mlp", hidden=[32, 24], activations=["tanh", "softplus"], epochs=800, seed=2, output_scales={}
         )
-        return create(st, [f"x{i}" for i in range(9)], names, prob.lower, prob.upper)
+        return create(st, prob.space.names, names, prob.space.cube)
 
     return prob, rec, evaluator, s, make
 
@@ -380,7 +380,7 @@ def test_optimistic_infill_takes_half_from_the_lower_confidence_bound_pool():
             output_scales={},
             ensemble_size=3,
         )
-        return create(st, [f"x{i}" for i in range(9)], [f"m{i}" for i in range(5)], prob.lower, prob.upper)
+        return create(st, prob.space.names, [f"m{i}" for i in range(5)], prob.space.cube)
 
     s = replace(s, infill_strategy="optimistic", infill_k=6, population=40, generations=30)
     _loop(prob, rec, evaluator, s, make_ens)

@@ -1,9 +1,10 @@
 import numpy as np
 import pytest
 
+from sampling.designspace import DesignSpace, UnitCube
 from surrogate.model import ModelMismatchError, Settings, create
 from surrogate.model import load as load_surrogate
-from surrogate.transforms import OutputChain, UnitCube
+from surrogate.transforms import OutputChain
 
 # results pass through trained networks: CI runs these again under other SIMD kernels (.ci/run)
 pytestmark = pytest.mark.numerics
@@ -16,6 +17,7 @@ NAMES = [
     "overturning_coefficient",
 ]
 LO, HI = np.zeros(9), np.ones(9) * 2.0
+CUBE = DesignSpace.box(LO, HI).cube
 
 
 def smooth(X):
@@ -39,7 +41,7 @@ PAPER = {
 def fit(kind="paper_mlp", n=300, **kw):
     X, Y = data(n)
     s = Settings(kind=kind, hidden=[32, 24, 16], epochs=kw.pop("epochs", 1500), seed=3, **{**PAPER, **kw})
-    return create(s, [f"v{i}" for i in range(9)], NAMES, LO, HI).fit(X, Y)
+    return create(s, [f"v{i}" for i in range(9)], NAMES, CUBE).fit(X, Y)
 
 
 @pytest.mark.parametrize("standardise, tolerance", [(False, 0.10), (True, 0.03)])
@@ -99,23 +101,27 @@ def test_a_log_scaled_input_is_modelled_in_log_space():
     np.testing.assert_allclose(cube.from_unit(u), [[10.0, 0.25]])
     with pytest.raises(ValueError, match="positive lower bound"):
         UnitCube(np.array([0.0]), np.array([1.0]), np.array([True]))
-    # the sampler's mapping and the surrogate's are the same map (they live in packages that may not share code)
+    # the surrogate models in the design space's own cube, the one the sampler draws in
     from optimise.problem import nearest_distance
-    from sampling.designspace import DesignSpace, Variable
+    from sampling.designspace import Variable
 
     space = DesignSpace((Variable("k", "N/m", 1e5, 1e7, 1e6, log=True), Variable("c", "N*s/m", 1e3, 5e3, 2e3)))
     x = space.from_unit(np.random.default_rng(1).uniform(0, 1, (50, 2)))
-    mine = UnitCube(space.lower, space.upper, space.log)
-    np.testing.assert_allclose(mine.to_unit(x), space.to_unit(x), rtol=1e-13, atol=1e-15)
-    np.testing.assert_allclose(mine.from_unit(space.to_unit(x)), x, rtol=1e-13)
+    model = create(Settings(kind="gp", output_scales={}), space.names, ["y"], space.cube)
+    np.testing.assert_array_equal(model.cube.to_unit(x), space.to_unit(x))
+    np.testing.assert_allclose(model.cube.from_unit(space.to_unit(x)), x, rtol=1e-13)
     # the optimiser's distances are the same unit cube's: one decade of k is half the cube's side
     assert nearest_distance(np.array([[1e5, 1e3]]), np.array([[1e6, 1e3]]), space)[0] == pytest.approx(0.5)
     # y = log10(x): linear in the network's input when x is log-scaled, so a small linear-ish fit suffices
     rng = np.random.default_rng(0)
     x = np.exp(rng.uniform(0, np.log(100.0), (60, 1)))
     s = Settings(kind="gp", seed=0)
-    log_model = create(s, ["x"], ["y"], [1.0], [100.0], [True]).fit(x, np.log10(x))
-    lin_model = create(s, ["x"], ["y"], [1.0], [100.0], [False]).fit(x, np.log10(x))
+    log_model = create(s, ["x"], ["y"], UnitCube(np.array([1.0]), np.array([100.0]), np.array([True]))).fit(
+        x, np.log10(x)
+    )
+    lin_model = create(s, ["x"], ["y"], UnitCube(np.array([1.0]), np.array([100.0]), np.array([False]))).fit(
+        x, np.log10(x)
+    )
     assert log_model.gps_[0].kernel_.k1.k2.length_scale > lin_model.gps_[0].kernel_.k1.k2.length_scale
     xt = np.array([[1.5], [3.0], [50.0]])
     assert np.abs(log_model.predict(xt)[0] - np.log10(xt)).max() < 1e-3
@@ -131,10 +137,10 @@ def test_save_load_and_refuse_a_model_for_another_design_space(tmp_path):
     m = fit(n=40, epochs=100)
     p = m.save(tmp_path / "m.pt")
     X, _ = data(5, seed=2)
-    again = load_surrogate(p, names_in=m.names_in, lower=LO, upper=HI)
+    again = load_surrogate(p, names_in=m.names_in, cube=CUBE)
     np.testing.assert_array_equal(again.predict(X)[0], m.predict(X)[0])
     with pytest.raises(ModelMismatchError, match="trained for variables"):
-        load_surrogate(p, names_in=m.names_in, lower=LO, upper=HI * 2)
+        load_surrogate(p, names_in=m.names_in, cube=DesignSpace.box(LO, HI * 2).cube)
 
 
 def test_ensemble_std_grows_away_from_the_data():
@@ -143,7 +149,7 @@ def test_ensemble_std_grows_away_from_the_data():
     s = Settings(
         kind="ensemble", hidden=[24, 16], activations=["tanh", "softplus"], epochs=600, ensemble_size=5, seed=1, **PAPER
     )
-    m = create(s, [f"v{i}" for i in range(9)], NAMES, LO, HI).fit(X, smooth(X))
+    m = create(s, [f"v{i}" for i in range(9)], NAMES, CUBE).fit(X, smooth(X))
     _, std_in = m.predict(rng.uniform(LO, HI / 2, (100, 9)))
     _, std_out = m.predict(rng.uniform(HI * 0.8, HI, (100, 9)))
     assert (std_out / np.abs(smooth(rng.uniform(HI * 0.8, HI, (100, 9))))).mean() > 2 * (
@@ -176,7 +182,7 @@ def test_log_transformed_qp_predicts_positive_qp(kind):
         standardise_outputs=True,
         **PAPER,
     )
-    m = create(s, [f"v{i}" for i in range(9)], NAMES, LO, HI).fit(X, Y)
+    m = create(s, [f"v{i}" for i in range(9)], NAMES, CUBE).fit(X, Y)
     Xt, Yt = data(50, seed=5)
     pred, _ = m.predict(Xt)
     assert np.all(pred[:, 0] > 0)
@@ -227,7 +233,12 @@ def test_a_gp_fit_that_cannot_succeed_raises_one_error_with_the_reason():
     X = np.random.default_rng(1).uniform(0, 1, (30, 3))
     Y = np.column_stack([X[:, 0], X[:, 0] ** 2])
     Y[4, 1] = np.nan
-    model = create(Settings(kind="gp", output_scales={}), ["a", "b", "c"], ["m0", "m1"], np.zeros(3), np.ones(3))
+    model = create(
+        Settings(kind="gp", output_scales={}),
+        ["a", "b", "c"],
+        ["m0", "m1"],
+        DesignSpace.box(np.zeros(3), np.ones(3)).cube,
+    )
     with pytest.raises(SurrogateFitError, match="output 'm1'.*NaN"):
         model.fit(X, Y)
 
@@ -239,7 +250,9 @@ def test_a_gp_on_an_objective_that_ignores_most_inputs_fits_on_a_subset_and_all_
     X = rng.uniform(0, 1, (300, 9))
     Y = np.column_stack([X[:, 0] + 1.0, 2.0 * X[:, 0] ** 2 + 1.0, np.exp(X[:, 1])])
     st = Settings(kind="gp", gp_hyper_max=40, output_scales={}, seed=3)
-    model = create(st, [f"x{i}" for i in range(9)], ["a", "b", "c"], np.zeros(9), np.ones(9)).fit(X, Y)
+    model = create(st, [f"x{i}" for i in range(9)], ["a", "b", "c"], DesignSpace.box(np.zeros(9), np.ones(9)).cube).fit(
+        X, Y
+    )
     Xt = rng.uniform(0, 1, (50, 9))
     mean, std = model.predict(Xt)
     truth = np.column_stack([Xt[:, 0] + 1.0, 2.0 * Xt[:, 0] ** 2 + 1.0, np.exp(Xt[:, 1])])
@@ -255,11 +268,11 @@ def test_weights_let_the_many_realisation_targets_decide():
     Yb = np.where(noisy[:, None], Y * 1.2, Y)
     s = Settings(kind="paper_mlp", hidden=[32, 24, 16], epochs=800, seed=3, standardise_outputs=True, **PAPER)
     w = np.where(noisy, 0.05, 1.0)
-    weighted = create(s, [f"v{i}" for i in range(9)], NAMES, LO, HI).fit(X, Yb, weights=w)
-    equal = create(s, [f"v{i}" for i in range(9)], NAMES, LO, HI).fit(X, Yb)
+    weighted = create(s, [f"v{i}" for i in range(9)], NAMES, CUBE).fit(X, Yb, weights=w)
+    equal = create(s, [f"v{i}" for i in range(9)], NAMES, CUBE).fit(X, Yb)
     Xt, Yt = data(300, seed=6)
     err_w = np.abs(weighted.predict(Xt)[0] / Yt - 1).mean()
     err_e = np.abs(equal.predict(Xt)[0] / Yt - 1).mean()
     assert err_w < 0.04 < err_e  # equal weights land near +10 %
     with pytest.raises(ValueError, match="weights must be 200 finite positive"):
-        create(s, [f"v{i}" for i in range(9)], NAMES, LO, HI).fit(X, Yb, weights=np.zeros(200))
+        create(s, [f"v{i}" for i in range(9)], NAMES, CUBE).fit(X, Yb, weights=np.zeros(200))
