@@ -128,6 +128,7 @@ def test_the_band_of_the_crossing_is_finer_than_the_search_and_spans_the_seeds()
     assert t.min() <= lo < exact < hi <= t.max() and hi - lo > 1.0
     b = search([14.0] * 5)
     assert bootstrap_band(b, crit, spec, n=200) == pytest.approx((14.0, 14.0))
+    assert bootstrap_band(b, crit, None) is None  # one realisation: no band
 
 
 def test_the_cli_refuses_a_limit_per_criterion_that_does_not_match(quick_path):

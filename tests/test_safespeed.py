@@ -300,42 +300,6 @@ def test_a_characteristic_wind_curve_over_realisations_says_which_it_was_judged_
     assert all(set(e["realisations"]) == {"1", "2"} for e in point["runs"])
 
 
-def test_the_bootstrap_band_spans_the_seeds_scatter_and_collapses_without_it():
-    """Five realisations whose unloading reaches the 0.9 limit at 10, 12, 14, 16 and 18 m/s: a search
-    on the 0.8-quantile (at most a fifth of the realisations exceeding) lands between the two lowest,
-    its 90 % band over resampled seeds spans more than the search's tolerance, and identical seeds
-    leave no band."""
-    from optimise.bands import bootstrap_band, crossing
-    from sampling.realisations import RobustSpec
-
-    crit = Criterion("en14067_unloading", 0.9)
-    spec = RobustSpec((1, 2, 3, 4, 5), "quantile", alpha=0.8)
-
-    def search(thresholds):
-        def evaluate(asks):
-            out = {}
-            for i, x in asks:
-                parts = {str(s): {"status": "ok", "metrics": {"en14067_unloading": 0.9 * x / t}}
-                         for s, t in zip(spec.track_seeds, thresholds, strict=True)}  # fmt: skip
-                from sampling.realisations import aggregate_values
-
-                agg = aggregate_values([p["metrics"]["en14067_unloading"] for p in parts.values()], spec)
-                res = SimResult("ok", metrics={"en14067_unloading": agg}, realisations=parts)
-                out.setdefault(i, []).append((x, res))
-            return out
-
-        (b,) = bracket_search([Bracket(5.0, 25.0)], evaluate, crit, tolerance=0.2, points=3)
-        return b, bootstrap_band(b, crit, spec, n=500)
-
-    b, band = search([10.0, 12.0, 14.0, 16.0, 18.0])
-    assert 11.0 <= b.safe <= 12.2  # the 0.8-quantile of x/t over the seeds passes 1 at x ≈ 11.6
-    assert band[0] < b.safe < band[1] + 0.2 and band[1] - band[0] > 1.0
-    b, band = search([14.0] * 5)
-    assert b.safe == pytest.approx(14.0, abs=0.2)
-    assert band == (crossing(b, crit, spec), crossing(b, crit, spec)) == pytest.approx((14.0, 14.0))
-    assert bootstrap_band(b, crit, None) is None
-
-
 class _SourceExecutor:
     """Runs nothing: each task's unloading is (w / 20 m/s) × (1 + 0.1 (track seed mod 5 − 2)) × the
     wind's side-force factor for its coefficient seed; records (track seed, coefficient seed)."""
