@@ -349,6 +349,13 @@ class WindHistory(Strict):
         description="turbulent, a train: C of Davenport's coherence exp(-C n b / W) between the cars' gusts "
         "(Davenport 1961's exponential form; the value 10 is ASSUMED, a common choice for horizontal separations)",
     )
+    admittance_length: Length | None = Field(
+        None,
+        gt=0,
+        description="turbulent: the car body's size ℓ = √A for Vickery's (1965) aerodynamic admittance "
+        "χ² = 1 / (1 + (2 n ℓ / W)^(4/3))², which filters the gust before the quasi-steady loads (sim/turbulence.py); "
+        "None: the loads follow the gust quasi-steadily",
+    )
 
 
 class CoefficientUncertainty(Strict):
@@ -638,15 +645,15 @@ class Scenario(Strict):
         """The cars of a train meet one turbulent field: their turbulent winds must describe the same one."""
         cars = [(name, w) for name, w in self.cars() if w.history.kind == "turbulent"]
         keys = ("mean_speed", "reference_speed", "turbulence_intensity", "length_scale", "seed", "spectrum",
-                "coherence_decay")  # fmt: skip
+                "coherence_decay", "admittance_length")  # fmt: skip
         field = lambda w: ({k: getattr(w.history, k) for k in keys}, w.ramp_time)  # noqa: E731
         for name, w in cars[1:]:
             if field(w) != field(cars[0][1]):
                 raise ValueError(
                     f"train car {name!r}: its turbulent wind {field(w)} differs from car {cars[0][0]!r}'s "
                     f"{field(cars[0][1])}; the cars of a train meet one turbulent field (mean speed, intensity, "
-                    "length scale, seed, coherence decay and ramp shared; a car's wind may differ in its scale or "
-                    "coefficients)"
+                    "length scale, seed, coherence decay, admittance and ramp shared; a car's wind may differ in its "
+                    "scale or coefficients)"
                 )
         return self
 

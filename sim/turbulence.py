@@ -37,6 +37,17 @@ process (Deodatis, "Simulation of ergodic multivariate stochastic processes", J.
 1996) with the exponential coherence's exact Cholesky factor: ordered along the train, each car's
 Fourier coefficient is ρ times the car ahead's plus √(1 − ρ²) times a phase of its own, ρ = γ(n, b
 between them). One car alone is realised as before, bit for bit.
+
+A car body does not feel eddies much smaller than itself in full: the loads are quasi-steady in
+the wind, optionally through an aerodynamic admittance. Vickery's empirical admittance of a bluff
+body of frontal size ℓ = √A (B. J. Vickery, "On the flow behind a coarse grid and its use as a
+model of atmospheric turbulence in studies related to wind loads on buildings", NPL Aero Report
+1143, 1965; as given in J. D. Holmes, "Wind Loading of Structures", 3rd ed., 2015),
+
+    χ²(n) = 1 / (1 + (2 n ℓ / W)^(4/3))²,
+
+with W the speed at which the eddies pass the body (the relative wind), filters the gust before it
+enters the quasi-steady loads (an "equivalent wind"): u's spectrum becomes χ²(n) S(n).
 """
 
 from __future__ import annotations
@@ -108,10 +119,21 @@ def realise_gust(
     seed: int,
     rate: float = 50.0,
     spectrum: str = "von_karman",
+    admittance_length: float | None = None,
 ) -> GustSeries:
     """A seeded realisation over ``duration`` [s] sampled at ``rate`` [Hz] of the moving-point gust
-    (zero mean, the spectrum :func:`moving_point_psd` up to rate/2)."""
-    return realise_gusts(sigma, length, mean, train_speed, duration, seed, (0.0,), rate=rate, spectrum=spectrum)[0]
+    (zero mean, the spectrum :func:`moving_point_psd` up to rate/2, times :func:`vickery_admittance`
+    of ``admittance_length`` [m] when given)."""
+    return realise_gusts(
+        sigma, length, mean, train_speed, duration, seed, (0.0,), rate=rate, spectrum=spectrum,
+        admittance_length=admittance_length,
+    )[0]  # fmt: skip
+
+
+def vickery_admittance(n: np.ndarray, size: float, speed: float) -> np.ndarray:
+    """Vickery's (1965) aerodynamic admittance χ²(n) [-] of a body of size ℓ = √A ``size`` [m] in
+    eddies passing at ``speed`` [m/s]: 1 / (1 + (2nℓ/W)^(4/3))²."""
+    return 1.0 / (1.0 + (2.0 * np.asarray(n, dtype=float) * size / speed) ** (4.0 / 3.0)) ** 2
 
 
 def realise_gusts(
@@ -126,10 +148,12 @@ def realise_gusts(
     rate: float = 50.0,
     decay: float = 10.0,
     spectrum: str = "von_karman",
+    admittance_length: float | None = None,
 ) -> list[GustSeries]:
     """The gusts of cars ``offsets`` [m] behind the head car (non-decreasing from 0), one field: each
     the moving-point spectrum, delayed by d·V/W² against the head car and coherent with the car
-    ahead by Davenport's γ over their cross-path separation (module docstring); ``decay`` is C."""
+    ahead by Davenport's γ over their cross-path separation (module docstring); ``decay`` is C;
+    ``admittance_length`` ℓ [m]: each filtered by Vickery's admittance at W (None: quasi-steady)."""
     d = np.asarray(offsets, dtype=float)
     if d.ndim != 1 or not len(d) or d[0] != 0.0 or np.any(np.diff(d) < 0):
         raise ValueError(
@@ -142,6 +166,8 @@ def realise_gusts(
     f = np.fft.rfftfreq(n, dt)
     psd = np.zeros_like(f)
     psd[1:] = moving_point_psd(f[1:], sigma, length, mean, train_speed, spectrum)
+    if admittance_length is not None:
+        psd = psd * vickery_admittance(f, admittance_length, w)
     amp = np.sqrt(2.0 * psd / (n * dt))  # each line's amplitude sqrt(2 S Δf), Δf = 1/(n dt)
     z = np.exp(1j * np.random.default_rng([seed, WIND_STREAM]).uniform(0.0, 2.0 * np.pi, f.size))  # not the track's
     out = []

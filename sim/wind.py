@@ -96,7 +96,8 @@ def turbulent_gusts(winds: list[Wind], offsets, sc) -> list[GustSeries | None]:
     duration = max(sc.solver.end_time - w0.ramp_time, 1.0)
     d = np.asarray(offsets, dtype=float)
     field = realise_gusts(h.turbulence_intensity * mean, h.length_scale, mean, sc.speed, duration, h.seed,
-                          d[live[0]:] - d[live[0]], decay=h.coherence_decay, spectrum=h.spectrum)  # fmt: skip
+                          d[live[0]:] - d[live[0]], decay=h.coherence_decay, spectrum=h.spectrum,
+                          admittance_length=h.admittance_length)  # fmt: skip
     for k, g in zip(range(live[0], len(winds)), field, strict=True):
         if k in live:
             out[k] = g

@@ -218,6 +218,36 @@ def test_realised_gusts_have_the_target_mean_variance_and_spectrum_over_many_see
     assert gusts[0](0.0) == gusts[0].u[0] and realise_gust(sigma, length, mean, v, 160.0, 0).u.tolist() == u[0].tolist()
 
 
+def test_the_admittance_filters_each_gust_line_by_vickerys_formula_and_keeps_its_variance_budget():
+    """With an admittance length ℓ the same seed's gust is the quasi-steady one with every Fourier line
+    scaled by χ = 1 / (1 + (2nℓ/W)^(4/3)) (Vickery 1965); over 40 seeds its variance is the integral
+    of χ²S within the estimator's error, less than without; a train's cars share it, a scenario's
+    wind carries it to the gusts."""
+    from scipy.integrate import quad
+
+    from sim.turbulence import moving_point_psd, realise_gust, vickery_admittance
+    from sim.wind import turbulent_gusts
+
+    sigma, length, mean, v, ell = 3.0, 40.0, 15.0, 97.2, 9.5
+    w = float(np.hypot(mean, v))
+    plain = realise_gust(sigma, length, mean, v, 160.0, 3)
+    felt = realise_gust(sigma, length, mean, v, 160.0, 3, admittance_length=ell)
+    f = np.fft.rfftfreq(plain.u.size, plain.dt)
+    ratio = np.abs(np.fft.rfft(felt.u)[1:]) / np.abs(np.fft.rfft(plain.u)[1:])
+    np.testing.assert_allclose(ratio, np.sqrt(vickery_admittance(f[1:], ell, w)), rtol=1e-9)
+    assert vickery_admittance(np.array([w / (2 * ell)]), ell, w)[0] == pytest.approx(0.25)  # χ = 1/2 at 2nℓ/W = 1
+    u = np.stack([realise_gust(sigma, length, mean, v, 160.0, k, admittance_length=ell).u for k in range(40)])
+    T = u.shape[1] * plain.dt
+    band = quad(lambda n: moving_point_psd(np.array([n]), sigma, length, mean, v)[0]
+                * vickery_admittance(np.array([n]), ell, w)[0], 1 / T, 0.5 / plain.dt, limit=400)[0]  # fmt: skip
+    assert u.var(axis=1).mean() == pytest.approx(band, rel=0.05) and band < 0.9 * sigma**2
+    gusty = ("scenario.wind.history.kind=turbulent", "scenario.wind.history.turbulence_intensity=0.2")
+    sc = scenario(*gusty, "scenario.wind.history.admittance_length=9.5 m")
+    (g,) = turbulent_gusts([sc.wind], [0.0], sc)
+    (g0,) = turbulent_gusts([scenario(*gusty).wind], [0.0], scenario(*gusty))
+    assert 0.5 * g0.u.std() < g.u.std() < g0.u.std()
+
+
 def test_a_turbulent_wind_of_zero_intensity_is_the_steady_wind_bit_for_bit():
     from sim.simulate import simulate
 
