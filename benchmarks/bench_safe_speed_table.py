@@ -86,9 +86,10 @@ def main() -> None:
     pool = LocalPool(a.workers)
     try:
         for r in radii:
-            sets = [f"scenario.track=tracks/curve_r{r}_jia_tbt3352.yaml", *a.sets]
+            sets = [f"scenario.track=tracks/curve_r{r}_jia_tbt3352.yaml"]
             if a.train:
                 sets.append(f"scenario.train={a.train}")
+            sets += a.sets  # after the train, so they may set its cars
             sc = load(a.config, sets).experiment.build_scenario()
             for w in winds:
                 if only is not None and (r, w) not in only:
