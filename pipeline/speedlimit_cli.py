@@ -176,7 +176,8 @@ def plot_cwc(res: dict, path: Path, wind_range: tuple[float, float]) -> Path:
     where = "straight track" if res["radius_m"] is None else f"curve R {res['radius_m']:g} m"
     if res.get("realisations"):
         rs = res["realisations"]
-        where += f", {rs['aggregate']} over track seeds {rs['track_seeds']}"
+        drawn = "/".join(rs.get("sources") or ["track"])
+        where += f", {rs['aggregate']} over realisation seeds {rs['track_seeds']} ({drawn})"
     bands = "\norange x: the limit crossed (linear between the bracket's ends)" + (
         ", with its 90 % bootstrap band over the seeds" if any(p.get("band_ms") for p in pts) else ""
     )
