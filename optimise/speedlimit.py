@@ -240,7 +240,7 @@ def characteristic_wind_curve(
         "radius_m": None if base.track.layout is None else base.track.layout.radius,
         "points": [
             {
-                "train_speed_kmh": v * 3.6,
+                "speed_kmh": v * 3.6,
                 "critical_wind_ms": b.safe,
                 "crossing_wind_ms": crossings[j],
                 "band_ms": None if bands[j] is None else list(bands[j]),

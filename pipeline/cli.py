@@ -462,7 +462,7 @@ def _print_cwc(r: dict) -> None:
             for source, band in (p.get("band_parts_ms") or {}).items():
                 w += f"; {source} alone " + ("—" if band is None else f"{band[0]:.1f}-{band[1]:.1f}")
             w += ")"
-        typer.echo(f"  {p['train_speed_kmh']:6.1f} km/h  critical wind {w}")
+        typer.echo(f"  {p['speed_kmh']:6.1f} km/h  critical wind {w}")
     typer.echo(f"{r['evaluations']} points{_on_realisations(r)}; plot {r['plot']}")
 
 

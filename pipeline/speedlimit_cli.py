@@ -147,7 +147,7 @@ def plot_cwc(res: dict, path: Path, wind_range: tuple[float, float]) -> Path:
     import matplotlib.pyplot as plt
 
     pts = res["points"]
-    v = [p["train_speed_kmh"] for p in pts]
+    v = [p["speed_kmh"] for p in pts]
     w = [p["critical_wind_ms"] for p in pts]
     fig, ax = plt.subplots(figsize=(7, 4.5))
     found = [(a, b) for a, b in zip(v, w, strict=True) if b is not None]
@@ -156,20 +156,20 @@ def plot_cwc(res: dict, path: Path, wind_range: tuple[float, float]) -> Path:
     for p in pts:
         if p["first_failing_wind_ms"] is not None and p["critical_wind_ms"] is not None:
             ax.vlines(
-                p["train_speed_kmh"], p["critical_wind_ms"], p["first_failing_wind_ms"], color="C0", lw=3, alpha=0.3
+                p["speed_kmh"], p["critical_wind_ms"], p["first_failing_wind_ms"], color="C0", lw=3, alpha=0.3
             )
         mid = p.get("crossing_wind_ms")
         if mid is not None and p["first_failing_wind_ms"] is not None:
-            ax.plot(p["train_speed_kmh"], mid, "x", color="C1", ms=7)
+            ax.plot(p["speed_kmh"], mid, "x", color="C1", ms=7)
         if p.get("band_ms"):
             lo, hi = p["band_ms"]
             mid = mid if mid is not None else lo
             err = [[max(mid - lo, 0.0)], [max(hi - mid, 0.0)]]
-            ax.errorbar(p["train_speed_kmh"], mid, yerr=err, color="C1", capsize=4, lw=1)
+            ax.errorbar(p["speed_kmh"], mid, yerr=err, color="C1", capsize=4, lw=1)
         if p["first_failing_wind_ms"] is None:
-            ax.plot(p["train_speed_kmh"], wind_range[1], "^", color="C2")
+            ax.plot(p["speed_kmh"], wind_range[1], "^", color="C2")
         if p["critical_wind_ms"] is None:
-            ax.plot(p["train_speed_kmh"], wind_range[0], "v", color="C3")
+            ax.plot(p["speed_kmh"], wind_range[0], "v", color="C3")
     ax.axhspan(0, wind_range[0], color="0.9", label="below the searched range")
     ax.set_xlabel("train speed [km/h]")
     ax.set_ylabel(f"critical natural wind speed at {res['wind_angle_deg']:.0f}° to the track [m/s]")
