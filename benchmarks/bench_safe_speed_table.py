@@ -8,7 +8,8 @@ wheelset) and derailment coefficient Q/P < 0.8; one bracketing search per criter
 speed the smaller answer. ``--train FILE`` runs the same table on a train
 (``scenario.train=FILE``); ``--track-seeds 1,2,3`` judges every speed on those track realisations
 (``--aggregate``, default max: every realisation must hold; ``quantile`` at ``--alpha``: an exceedance
-probability) instead of the track file's one; ``--together`` judges both criteria in one search
+probability; ``--sources``: the random inputs the seeds draw, the others as configured) instead of the
+track file's one; ``--together`` judges both criteria in one search
 (optimise.limits.AllOf: the worst of value / limit per run, so a quantile bounds the probability
 that either breaks), ``--split-band`` adds each random source's band alone, ``--set`` overrides
 the config (e.g. a turbulent wind).
@@ -17,7 +18,7 @@ MODEL_VERSION, so a model change never reuses them).
 
 Usage: python benchmarks/bench_safe_speed_table.py [--config configs/curve.yaml]
        [--radii 4500,7000,9000] [--winds 15,20,25,30] [--train trains/...] [--workers 2]
-       [--tolerance 10] [--track-seeds 1,2,3 [--aggregate max] [--alpha 0.9] [--split-band]]
+       [--tolerance 10] [--track-seeds 1,2,3 [--aggregate max] [--alpha 0.9] [--sources track] [--split-band]]
        [--cells 7000:20,...] [--criteria U,Q] [--together] [--points 2] [--set a.b=c ...]
        [--cache runs/safe_speed_table.jsonl]
 """
@@ -57,6 +58,7 @@ def main() -> None:
     ap.add_argument("--aggregate", default="max")
     ap.add_argument("--alpha", type=float, default=0.8, help="the quantile / cvar level")
     ap.add_argument("--split-band", action="store_true", help="each random source's band alone too")
+    ap.add_argument("--sources", default=None, help="the random inputs a seed draws (track,wind,aero; default all)")
     ap.add_argument("--together", action="store_true", help="one search judging every criterion at once")
     ap.add_argument("--points", type=int, default=2, help="interior points per round (1: bisection)")
     ap.add_argument("--set", action="append", default=[], dest="sets", help="config override a.b=c")
@@ -66,7 +68,8 @@ def main() -> None:
     a = ap.parse_args()
     robust = None
     if a.track_seeds:
-        robust = RobustSpec(tuple(int(x) for x in a.track_seeds.split(",")), aggregate=a.aggregate, alpha=a.alpha)
+        kw = {} if a.sources is None else {"sources": tuple(a.sources.split(","))}
+        robust = RobustSpec(tuple(int(x) for x in a.track_seeds.split(",")), aggregate=a.aggregate, alpha=a.alpha, **kw)
     alpha = f" {a.alpha:g}" if a.aggregate in ("quantile", "cvar") else ""
     suffix = (
         ("" if robust is None else f"|seeds {a.track_seeds} {a.aggregate}{alpha}")
