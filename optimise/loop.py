@@ -189,7 +189,7 @@ def run_loop(
     assess: Callable[..., dict] | None = None,
     constraints: Bounded = Bounded(),
 ) -> dict:
-    """Run (or resume) the loop; returns {"converged", "cycles", "final_cycle", "reason"}.
+    """Run (or resume) the loop; returns {"converged", "final_cycle", "reason"}.
 
     The surrogate and the evaluator work on the outputs: the objectives (as many as ``limits``)
     first, then the metrics ``constraints`` hold to bounds; the accuracy criterion is the paper's,

@@ -481,7 +481,7 @@ def _outcome(r: _Ctx) -> None:
     doc.table(["metric", "limit", "benchmark", "", "chosen", "", "improvement"], rows, name="outcome")
     if bench is None:
         failed = next((r for r in sims if r["origin"] == "benchmark"), None)
-        if failed is not None and failed["status"] not in ("pending", "running"):
+        if failed is not None and failed["status"] != "pending":
             doc.warning(
                 f"WARNING: the benchmark design itself did not complete ({failed['status']}: "
                 f"{(failed['reason'] or '').strip()[:300]}). There is nothing safe to compare against: the "

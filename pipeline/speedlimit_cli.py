@@ -155,9 +155,7 @@ def plot_cwc(res: dict, path: Path, wind_range: tuple[float, float]) -> Path:
         ax.plot(*zip(*found, strict=True), "o-", color="C0", label=f"critical wind ({res['criterion']})")
     for p in pts:
         if p["first_failing_wind_ms"] is not None and p["critical_wind_ms"] is not None:
-            ax.vlines(
-                p["speed_kmh"], p["critical_wind_ms"], p["first_failing_wind_ms"], color="C0", lw=3, alpha=0.3
-            )
+            ax.vlines(p["speed_kmh"], p["critical_wind_ms"], p["first_failing_wind_ms"], color="C0", lw=3, alpha=0.3)
         mid = p.get("crossing_wind_ms")
         if mid is not None and p["first_failing_wind_ms"] is not None:
             ax.plot(p["speed_kmh"], mid, "x", color="C1", ms=7)

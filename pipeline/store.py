@@ -90,9 +90,6 @@ CREATE TABLE IF NOT EXISTS artefacts (
 );
 """
 
-OK_STATUS = "ok"
-DONE_STATUSES = ("ok", "failed", "diverged", "flange_climb", "solver_failed", "error", "timeout")
-
 
 def _cost(row) -> dict:
     return {

@@ -24,7 +24,7 @@ def simulate_design(scenario: Scenario, design_si: dict[str, float]) -> SimResul
 
 def run_batch(
     tasks: list[tuple[int, dict[str, float]]],
-    scenario: Scenario | dict[int, Scenario],
+    scenario: Scenario | dict[int, Scenario] | object,
     executor,
     *,
     retries: int = 1,
@@ -33,7 +33,9 @@ def run_batch(
     fn: Callable = simulate_design,
 ) -> dict[str, int]:
     """Run ``tasks`` ([(id, design_si)]) and report each result; returns counts by status.
-    ``scenario`` is one scenario for all tasks or a {task id: scenario} mapping."""
+    ``scenario`` is what ``fn`` takes with every design: one for all tasks (a Scenario for
+    :func:`simulate_design`, an EvaluationPlan for :func:`sampling.plan.simulate_worst_case`) or a
+    {task id: scenario} mapping."""
     counts: dict[str, int] = {}
     attempts = {tid: 0 for tid, _ in tasks}
     scen = scenario.__getitem__ if isinstance(scenario, dict) else (lambda tid: scenario)
