@@ -107,6 +107,8 @@ def _realisations(robust: RobustSpec | None) -> dict:
         "realisations": {
             "track_seeds": list(robust.track_seeds),
             "aggregate": robust.aggregate,
+            **({"alpha": robust.alpha} if robust.aggregate in ("quantile", "cvar") else {}),
+            **({"k": robust.k} if robust.aggregate == "mean_plus_k_sigma" else {}),
             "sources": list(robust.sources),
         }
     }
