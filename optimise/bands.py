@@ -6,8 +6,9 @@ where the judged value (the metric, or its aggregate over the realisations) reac
 linear between the highest holding point and the lowest failing one above it. The band
 resamples the seeds with replacement and takes each resample's crossing, so it is not tied to
 the evaluated points. Where a resample holds no evaluated point the crossing is the range's
-floor, and where the failing point failed as a run (no value) it is the holding point: a band
-the seeds cannot support is reported as wide as it is, never narrowed.
+floor, and where the failing point failed as a run or was stopped early (no value read to its end:
+a complete unloading's ΔQ/Q0 saturates at 1, which would place the crossing too late) it is the
+holding point: a band the seeds cannot support is reported as wide as it is, never narrowed.
 """
 
 from __future__ import annotations
