@@ -369,6 +369,8 @@ def safe_speed_cmd(
 
 def _print_safe_speed(r: dict) -> None:
     where = "straight track" if r["radius_m"] is None else f"curve R {r['radius_m']:g} m"
+    if r["metric"] == "utilisation":
+        typer.echo("  (each value the worst over the criteria of value / limit; above 1 breaks)")
     for e in r["evaluations"]:
         val = "—" if e["value"] is None else f"{e['value']:.3f}"
         seeds = "  ".join(_seed_value(seed, x) for seed, x in (e.get("realisations") or {}).items())
