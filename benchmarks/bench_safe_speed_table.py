@@ -166,11 +166,11 @@ def main() -> None:
                 extra += f" {src} " + ("-" if pb is None else f"{pb[0]:.0f}-{pb[1]:.0f}")
             cells.append(f"{fmt(row['safe_kmh'], row['unsafe_kmh'])}{extra} ({binding})")
         print(f"{r} | " + " | ".join(cells))
-    prefix = f"v{MODEL_VERSION}|{a.config}|{a.train}|"
-    mine = [
-        x for x in done.values()
-        if x["key"].startswith(prefix) and ("|seeds " in x["key"]) == bool(suffix) and x["key"].endswith(suffix)
-    ]  # fmt: skip
+    keys = {
+        f"v{MODEL_VERSION}|{a.config}|{a.train}|{r}|{w:g}|{c}{suffix}"
+        for r in radii for w in winds for c in criteria if only is None or (r, w) in only
+    }  # fmt: skip
+    mine = [done[k] for k in keys if k in done]
     n = 1 if robust is None else len(robust.track_seeds)
     print(f"{sum(x['simulations'] for x in mine)} points x {n} realisations, "
           f"{sum(x['wall_s'] for x in mine) / 60:.1f} min wall")  # fmt: skip
