@@ -73,6 +73,7 @@ def main() -> None:
     alpha = f" {a.alpha:g}" if a.aggregate in ("quantile", "cvar") else ""
     suffix = (
         ("" if robust is None else f"|seeds {a.track_seeds} {a.aggregate}{alpha}")
+        + ("" if a.sources is None else f"|sources {a.sources}")
         + "".join(f"|{x}" for x in a.sets)
         + ("|split" if a.split_band else "")
     )
