@@ -175,7 +175,8 @@ def plot_cwc(res: dict, path: Path, wind_range: tuple[float, float]) -> Path:
     if res.get("realisations"):
         rs = res["realisations"]
         drawn = "/".join(rs.get("sources") or ["track"])
-        where += f", {rs['aggregate']} over realisation seeds {rs['track_seeds']} ({drawn})"
+        level = f"{rs['alpha']:g}-" if rs.get("alpha") is not None else ""
+        where += f", {level}{rs['aggregate']} over realisation seeds {rs['track_seeds']} ({drawn})"
     bands = "\norange x: the limit crossed (linear between the bracket's ends)" + (
         ", with its 90 % bootstrap band over the seeds" if any(p.get("band_ms") for p in pts) else ""
     )
