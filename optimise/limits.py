@@ -48,10 +48,7 @@ class Criterion:
 
     def holds(self, result: SimResult) -> tuple[bool, float | None]:
         """Whether a simulation result meets the criterion, and the metric's value."""
-        value = (result.metrics or {}).get(self.metric)
-        if not result.ok or value is None or not np.isfinite(value):
-            return False, value
-        return not self.broken_by(float(value)), float(value)
+        return _judge(self, result, (result.metrics or {}).get(self.metric))
 
     def broken_by(self, value: float) -> bool:
         """Whether a metric value breaks the criterion."""
@@ -97,8 +94,9 @@ class AllOf:
             v = (metrics or {}).get(c.metric)
             if v is None or not np.isfinite(v):
                 return None, None
-            if c.utilisation(float(v)) > u:
-                worst, u = c, c.utilisation(float(v))
+            uc = c.utilisation(float(v))
+            if uc > u:
+                worst, u = c, uc
         return worst, float(u)
 
     def annotate(self, result: SimResult) -> SimResult:
@@ -118,15 +116,20 @@ class AllOf:
         value = (result.metrics or {}).get(self.metric)
         if value is None and result.ok:
             value = self.binding(result.metrics)[1]
-        if not result.ok or value is None or not np.isfinite(value):
-            return False, value
-        return not self.broken_by(float(value)), float(value)
+        return _judge(self, result, value)
 
     def broken_by(self, value: float) -> bool:
         return value > 1.0
 
     def __str__(self) -> str:
         return " and ".join(str(c) for c in self.criteria)
+
+
+def _judge(criterion, result: SimResult, value) -> tuple[bool, float | None]:
+    """(holds, value): a run that did not end ``ok`` or has no finite value fails."""
+    if not result.ok or value is None or not np.isfinite(value):
+        return False, value
+    return not criterion.broken_by(float(value)), float(value)
 
 
 def criteria_from(metrics: str, limits: str) -> Criterion | AllOf:

@@ -17,7 +17,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from optimise.goals import GoalError, parse_constraint
-from sampling.designspace import DesignError, DesignSpace, Variable
+from sampling.designspace import BenchmarkMismatch, DesignError, DesignSpace, Variable
 from sampling.plan import EvaluationPlan, PlanError
 from sampling.realisations import RobustSpec
 from sim.errors import InputError
@@ -613,15 +613,15 @@ def _check_design_space(exp: Experiment, path: Path, vehicle_file: Path | None) 
     """The design space against the model it designs (the design space checks, DesignSpace.check_model)."""
     try:
         exp.design_space_obj().check_model(exp.scenario)
-    except DesignError as exc:
-        if str(exc).startswith("design_space:"):
-            raise ConfigError(f"{path}: {exc}") from None
+    except BenchmarkMismatch as exc:
         where = vehicle_file or f"{path} (scenario.vehicle)"
         raise ConfigError(
             f"{path}: {exc} ({where}, {exp.scenario.vehicle.name!r})\nset design_space.<name>.benchmark to the "
             "vehicle's values (--set design_space.alpha.benchmark=…), give the vehicle these values, or --set "
             "'design_space={}' to simulate the vehicle as it is"
         ) from None
+    except DesignError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
 
 
 def _format(exc: ValidationError, path: Path, sources: dict[tuple[str, ...], Path]) -> str:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +21,10 @@ from sim.units import factor
 
 class DesignError(InputError):
     """A design has unknown or missing variables, or a value outside the bounds."""
+
+
+class BenchmarkMismatch(DesignError):
+    """The design space's benchmark is not the vehicle's own suspension."""
 
 
 @dataclass(frozen=True)
@@ -65,14 +70,6 @@ class UnitCube:
 
     def to_dict(self) -> dict:
         return {"lower": self.lower.tolist(), "upper": self.upper.tolist(), "log": self.log.tolist()}
-
-    def same_as(self, other: UnitCube) -> bool:
-        return (
-            self.lower.shape == other.lower.shape
-            and np.allclose(self.lower, other.lower)
-            and np.allclose(self.upper, other.upper)
-            and np.array_equal(self.log, other.log)
-        )
 
 
 @dataclass(frozen=True)
@@ -165,7 +162,8 @@ class DesignSpace:
                     f"{v.name}: design_space.{v.name}.benchmark = {v.benchmark:g} {v.unit}, the vehicle's {own:g}"
                 )
         if bad:
-            raise DesignError("the design space's benchmark is not the vehicle's suspension:\n  " + "\n  ".join(bad))
+            lines = "\n  ".join(bad)
+            raise BenchmarkMismatch(f"the design space's benchmark is not the vehicle's suspension:\n  {lines}")
 
     def near_bounds(self, x: np.ndarray, share: float = 0.02) -> list[str]:
         """The variables of design ``x`` (d,) within ``share`` of their range (in the unit cube, log
@@ -198,7 +196,7 @@ class DesignSpace:
         """``{name: SI value}`` for a design vector ``x`` (d,) in design units."""
         return {v.name: float(xi) * factor(v.unit) for v, xi in zip(self.variables, x, strict=True)}
 
-    @property
+    @cached_property
     def cube(self) -> UnitCube:
         """The space's unit cube (log-scaled variables in log space): the one the sampler draws in,
         the optimiser measures distances in and the surrogate models in."""

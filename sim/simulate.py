@@ -217,11 +217,11 @@ def _history(sol: Solution, sc: Scenario, v_train: np.ndarray) -> dict:
 
 
 def _post_process(sol: Solution, sc: Scenario, history: bool) -> dict:
-    """A Solution's result fields: how the run ended, the metrics of every discipline (where the run
-    has them), the static wheel load, the train's speed under a drive and, with ``history``, the
-    time histories."""
+    """A Solution's result fields beside its simulated time: how the run ended, the metrics of
+    every discipline (where the run has them), the static wheel load, the train's speed under a
+    drive and, with ``history``, the time histories."""
     t = sol.t
-    out: dict = {"simulated_time_s": sol.simulated_time_s}
+    out: dict = {}
     stop = _stop(sol, sc)
     if stop is not None:
         out["status"], out["reason"] = stop
