@@ -422,8 +422,9 @@ def _deep_merge(base: dict, top: dict) -> dict:
 
 def _read_experiment(path: Path, seen: tuple[Path, ...] = ()) -> dict:
     """An experiment file with ``extends: other.yaml`` merged over the file it names (sections
-    merge key by key; lists and values replace). Included vehicle/track/wind paths of the
-    extended file are made absolute, so they keep pointing where that file meant."""
+    merge key by key; lists and values replace). Included vehicle/track/wind/train paths of the
+    extended file are made absolute, so they keep pointing where that file meant; a mapping given
+    for one of them changes that included file key by key (it becomes ``{extends: file, …}``)."""
     if path in seen:
         raise ConfigError(f"{path}: extends itself through {' -> '.join(str(p) for p in seen)}")
     raw = _read_yaml(path)
@@ -440,6 +441,11 @@ def _read_experiment(path: Path, seen: tuple[Path, ...] = ()) -> dict:
         node = base_data.get(sec)
         if isinstance(node, dict) and isinstance(node.get(key), str):
             node[key] = str((base_path.parent / node[key]).resolve())
+            top = raw.get(sec)
+            if isinstance(top, dict) and isinstance(top.get(key), dict) and "extends" not in top[key]:
+                top[key] = {"extends": node[key], **top[key]}
+        elif isinstance(node, dict) and isinstance(node.get(key), dict) and isinstance(node[key].get("extends"), str):
+            node[key]["extends"] = str((base_path.parent / node[key]["extends"]).resolve())
     return _deep_merge(base_data, raw)
 
 
@@ -452,9 +458,15 @@ def _expand(path: Path, raw: dict, parsed: list) -> tuple[dict, dict]:
             _apply_override(data, p, v, text)
     for key_path in INCLUDES:
         sec = data.get(key_path[0])
-        if isinstance(sec, dict) and isinstance(sec.get(key_path[1]), str):
+        if isinstance(sec, dict) and isinstance(sec.get(key_path[1]), dict) and "extends" in sec[key_path[1]]:
+            where = ".".join(key_path)
+            inc, sub = _extend_include(sec[key_path[1]], path.parent, where)
+        elif isinstance(sec, dict) and isinstance(sec.get(key_path[1]), str):
             inc = (path.parent / sec[key_path[1]]).resolve()
             sub = _read_yaml(inc)
+        else:
+            inc = None
+        if inc is not None:
             if key_path == ("scenario", "wind"):
                 _read_aero_table(sub, inc.parent)
             if "base_dir" in INCLUDES[key_path].model_fields:
@@ -474,11 +486,28 @@ def _expand(path: Path, raw: dict, parsed: list) -> tuple[dict, dict]:
     return data, sources
 
 
+def _extend_include(node: dict, where_dir: Path, field: str) -> tuple[Path, dict]:
+    """An included section written as ``{extends: file.yaml, …changes}``: the file (relative to
+    ``where_dir``) with the changes merged over it key by key, read as that file (its relative paths,
+    and any the changes give, relative to the file's folder)."""
+    base = node["extends"]
+    if not isinstance(base, str):
+        raise ConfigError(f"{field}.extends: expected a file name, got {base!r}")
+    inc = (where_dir / base).resolve()
+    if not inc.is_file():
+        raise ConfigError(f"{field}.extends: {inc} does not exist")
+    return inc, _deep_merge(_read_yaml(inc), {k: v for k, v in node.items() if k != "extends"})
+
+
 def _expand_train_cars(train: Any, path: Path) -> None:
-    """Read each car's wind and vehicle files (paths relative to the train file ``path``) into the train."""
+    """Read each car's wind and vehicle files (paths relative to the train file ``path``; a mapping
+    with ``extends: file.yaml`` changes that file) into the train."""
     cars = train.get("cars") if isinstance(train, dict) else None
-    for car in cars if isinstance(cars, list) else []:
-        if isinstance(car, dict) and isinstance(car.get("wind"), str):
+    for i, car in enumerate(cars if isinstance(cars, list) else []):
+        if isinstance(car, dict) and isinstance(car.get("wind"), dict) and "extends" in car["wind"]:
+            inc, car["wind"] = _extend_include(car["wind"], path.parent, f"train.cars[{i}].wind")
+            _read_aero_table(car["wind"], inc.parent)
+        elif isinstance(car, dict) and isinstance(car.get("wind"), str):
             inc = (path.parent / car["wind"]).resolve()
             car["wind"] = _read_yaml(inc)
             _read_aero_table(car["wind"], inc.parent)

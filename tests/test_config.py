@@ -1,3 +1,5 @@
+import math
+
 import pytest
 
 from pipeline.config import load
@@ -162,3 +164,39 @@ def test_a_vehicle_whose_suspension_is_not_the_benchmark_is_refused(quick_path):
     # the vehicle's own values, with no design variables, or the benchmark moved with the vehicle
     assert load(quick_path, ["design_space={}", "scenario.vehicle=vehicles/ktx_power_car.yaml"]).experiment
     assert load(quick_path, ["scenario.vehicle.secondary.alpha=0.75", "design_space.alpha.benchmark=0.75"])
+
+
+def test_an_extending_file_changes_an_included_file_key_by_key(tmp_path):
+    """A derived experiment that gives a mapping for an included wind changes only the keys it names
+    (as --set does), the included file's relative paths (its coefficient CSV) still read from its
+    own folder; ``extends:`` inside a section does the same in any file, and a train car's wind."""
+    turbulent = CONFIGS / "paper_severe_turbulent.yaml"
+    derived = tmp_path / "ten.yaml"
+    derived.write_text(f"extends: {turbulent}\nname: ten\nscenario:\n  wind:\n    history:\n      mean_speed: 10 m/s\n")
+    merged = load(derived).experiment.build_scenario().wind
+    by_set = load(turbulent, ["scenario.wind.history.mean_speed=10 m/s"]).experiment.build_scenario().wind
+    assert merged == by_set and merged.history.mean_speed == pytest.approx(10.0)
+    assert merged.history.turbulence_intensity == pytest.approx(0.23) and merged.aero is not None
+    explicit = tmp_path / "explicit.yaml"
+    wind = CONFIGS / "loads" / "crh380a_aero_turbulent.yaml"
+    explicit.write_text(
+        f"extends: {CONFIGS / 'quick.yaml'}\nname: x\nscenario:\n  wind:\n    extends: {wind}\n"
+        "    history: {mean_speed: 12 m/s}\n"
+    )
+    assert load(explicit).experiment.build_scenario().wind.history.mean_speed == pytest.approx(12.0)
+    missing = tmp_path / "missing.yaml"
+    missing.write_text(f"extends: {CONFIGS / 'quick.yaml'}\nname: x\nscenario:\n  wind: {{extends: nope.yaml}}\n")
+    with pytest.raises(ConfigError, match=r"scenario.wind.extends: .*nope.yaml does not exist"):
+        load(missing)
+    import yaml
+
+    train = yaml.safe_load((CONFIGS / "trains" / "crh380a_three_car_ivs_aero.yaml").read_text())
+    middle = CONFIGS / "loads" / "crh380a_middle_aero_assumed.yaml"
+    for car in train["cars"]:  # the copy's files where the original's are
+        car.update({k: str((CONFIGS / "trains" / car[k]).resolve()) for k in ("wind", "vehicle") if k in car})
+    train["cars"][1]["wind"] = {"extends": str(middle), "wind_angle": "60 deg"}
+    (tmp_path / "train.yaml").write_text(yaml.safe_dump(train))
+    cars = load(CONFIGS / "jia_three_car.yaml", [f"scenario.train={tmp_path / 'train.yaml'}"]).experiment
+    cars = cars.build_scenario().train.cars
+    assert cars[1].wind.wind_angle == pytest.approx(math.radians(60))
+    assert cars[0].wind.wind_angle == pytest.approx(math.radians(90)) and cars[1].wind.aero is not None
