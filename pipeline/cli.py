@@ -68,7 +68,7 @@ def simulate(
 def _print_single(r: dict) -> None:
     from rich.table import Table
 
-    err.print(f"status: {r['status']}" + (f" ({r['reason']})" if r["reason"] else ""))
+    say(f"status: {r['status']}" + (f" ({r['reason']})" if r["reason"] else ""))
     if r.get("metrics"):
         t = Table("metric", "value", "where", "when [s]")
         for k, v in r["metrics"].items():
@@ -77,7 +77,7 @@ def _print_single(r: dict) -> None:
             t.add_row(k, f"{v:.4g}", where, f"{loc.get('time_s') or 0:.2f}")
         Console().print(t)
     for name, c in (r.get("cases") or {}).items():
-        err.print(f"load case {name!r}: {c['status']}" + (f" ({c['reason']})" if c.get("reason") else ""))
+        say(f"load case {name!r}: {c['status']}" + (f" ({c['reason']})" if c.get("reason") else ""))
     err.print(f"simulated {r['simulated_time_s']:.2f} s in {r['wall_time_s']:.1f} s wall")
 
 
@@ -206,7 +206,7 @@ def _print_verify(r: dict) -> None:
         m = c["paired"]
         t.add_row(k, diff(m), m["verdict"] if m else "—", f"{c['chosen_met']}/{c['n']} / {c['benchmark_met']}/{c['n']}")
     Console().print(t)
-    err.print(r["verdict"] + (f"; failed: {r['failed']}" if r["failed"] else ""))
+    say(r["verdict"] + (f"; failed: {r['failed']}" if r["failed"] else ""))
 
 
 @app.command()
@@ -215,7 +215,52 @@ def status(run_dir: Annotated[Path, typer.Argument(help="run directory")], as_js
     from .stages import status as run_status
 
     result = run_status(run_dir)
-    _emit(result, as_json, lambda r: err.print(json.dumps(r, indent=1, default=float)))
+    _emit(result, as_json, _print_status)
+
+
+def say(text: str) -> None:
+    """A line of results on stderr, printed as written (a unit like "[kN]" is not console markup)."""
+    err.print(text, markup=False, highlight=False)
+
+
+def _print_status(r: dict) -> None:
+    """A run's standing in a dozen lines; ``--json`` has the whole accounting."""
+    say(
+        f"{r['experiment']}: {r['simulations']} simulations ("
+        + ", ".join(f"{k} {v}" for k, v in r["by_status"].items())
+        + ")"
+    )
+    for c in r["cycles"]:
+        say(
+            f"cycle {c['cycle']}: {c['n_train']} training designs, accuracy criterion {c['criterion_pct']:.1f} %, "
+            f"front {c['n_front']} ({c['stage']})"
+        )
+    acc = r["accounting"]
+    runs = sum(d["runs"] for d in acc["realisation_runs"].values()) or sum(d["runs"] for d in acc["designs"].values())
+    cpu = sum(d["cpu_s"] for d in acc["realisation_runs"].values()) or sum(d["cpu_s"] for d in acc["designs"].values())
+    walls = [
+        f"{name} {acc[k] / 60:.1f} min wall"
+        for name, k in (("sampling", "sample_wall_s"), ("loop", "loop_wall_s"))
+        if acc.get(k)
+    ]
+    say(f"cost: {runs} runs, {cpu:.0f} CPU s" + (f"; {', '.join(walls)}" if walls else ""))
+    say(f"converged: {'yes' if r['converged'] else 'no'}")
+    chosen = r.get("chosen")
+    if not chosen:
+        say("no design chosen yet")
+        return
+    say("chosen design (the design space's units): " + ", ".join(f"{k} {v:.4g}" for k, v in chosen["design"].items()))
+    ver = chosen.get("verification")
+    if ver:
+        from .figures import UNITS
+
+        for k, m in ver.items():
+            say(
+                f"  {UNITS.get(k, k)}: {m['mean_diff_pct']:+.1f} % [{m['ci_low_pct']:+.1f}, {m['ci_high_pct']:+.1f}] "
+                f"on {m['n']} unseen seeds, {m['verdict']}"
+            )
+        say(f"verification: {chosen['verification_verdict']}")
+    say("(--json: the whole accounting)")
 
 
 @app.command()

@@ -258,3 +258,38 @@ def test_every_command_refuses_bad_input_with_exit_2_naming_the_field(tmp_path, 
     res = cli(*[a.format(**subs) for a in args], timeout=300)
     assert res.returncode == 2, (args, res.stdout[-500:], res.stderr[-2000:])
     assert "Traceback" not in res.stderr and all(n in res.stderr for n in names), res.stderr[-2000:]
+
+
+def test_status_reads_in_a_dozen_lines_and_keeps_the_units(capsys):
+    """`crosswind status` without --json: a line per cycle and per verified metric, the units in
+    brackets printed as written (the console's markup would swallow "[kN]")."""
+    from pipeline.cli import _print_status
+
+    verified = {"mean_diff_pct": -9.5, "ci_low_pct": -15.7, "ci_high_pct": -3.3, "n": 10, "verdict": "shown"}
+    runs = {"runs": 3, "simulated_s": 60.0, "wall_s": 50.0, "cpu_s": 40.0}
+    _print_status(
+        {
+            "experiment": "x",
+            "simulations": 3,
+            "by_status": {"ok": 2, "failed": 1},
+            "cycles": [
+                {"cycle": 0, "criterion_pct": 40.0, "hypervolume": 0, "n_front": 4, "n_train": 3, "stage": "evaluated"}
+            ],
+            "accounting": {
+                "designs": {"lhs": runs},
+                "realisation_runs": {},
+                "sample_wall_s": 120.0,
+                "loop_wall_s": None,
+            },
+            "converged": False,
+            "chosen": {
+                "design": {"c1": 7.6},
+                "verification": {"vertical_force_kN": verified},
+                "verification_verdict": "P [kN]",
+            },
+        }
+    )
+    err = capsys.readouterr().err
+    assert "P [kN]: -9.5 % [-15.7, -3.3] on 10 unseen seeds, shown" in err and "verification: P [kN]" in err
+    assert "x: 3 simulations (ok 2, failed 1)" in err and "cost: 3 runs, 40 CPU s; sampling 2.0 min wall" in err
+    assert len(err.splitlines()) < 12
