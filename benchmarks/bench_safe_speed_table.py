@@ -76,6 +76,8 @@ def main() -> None:
         + ("" if a.sources is None else f"|sources {a.sources}")
         + "".join(f"|{x}" for x in a.sets)
         + ("|split" if a.split_band else "")
+        # a range other than the default one is another search (rows of the default keep their keys)
+        + ("" if (a.speed_min, a.speed_max) == (100.0, 400.0) else f"|speeds {a.speed_min:g}-{a.speed_max:g}")
     )
     only = None if a.cells is None else {(int(r), float(w)) for r, w in (c.split(":") for c in a.cells.split(","))}
     wanted = dict(zip("UQ", CRITERIA, strict=True))
