@@ -236,14 +236,16 @@ def _print_status(r: dict) -> None:
             f"front {c['n_front']} ({c['stage']})"
         )
     acc = r["accounting"]
-    runs = sum(d["runs"] for d in acc["realisation_runs"].values()) or sum(d["runs"] for d in acc["designs"].values())
-    cpu = sum(d["cpu_s"] for d in acc["realisation_runs"].values()) or sum(d["cpu_s"] for d in acc["designs"].values())
+    groups = list(acc["realisation_runs"].values()) or list(acc["designs"].values())
+    runs = sum(d["runs"] for d in groups)
+    unrecorded = sum(d["runs"] for d in groups if not d["cpu_s"])  # runs stored before CPU time was
+    cpu = f"{sum(d['cpu_s'] for d in groups):.0f} CPU s" + (f" (not recorded for {unrecorded})" if unrecorded else "")
     walls = [
         f"{name} {acc[k] / 60:.1f} min wall"
         for name, k in (("sampling", "sample_wall_s"), ("loop", "loop_wall_s"))
         if acc.get(k)
     ]
-    say(f"cost: {runs} runs, {cpu:.0f} CPU s" + (f"; {', '.join(walls)}" if walls else ""))
+    say(f"cost: {runs} runs, {cpu}" + (f"; {', '.join(walls)}" if walls else ""))
     say(f"converged: {'yes' if r['converged'] else 'no'}")
     chosen = r.get("chosen")
     if not chosen:

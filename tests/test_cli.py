@@ -293,3 +293,15 @@ def test_status_reads_in_a_dozen_lines_and_keeps_the_units(capsys):
     assert "P [kN]: -9.5 % [-15.7, -3.3] on 10 unseen seeds, shown" in err and "verification: P [kN]" in err
     assert "x: 3 simulations (ok 2, failed 1)" in err and "cost: 3 runs, 40 CPU s; sampling 2.0 min wall" in err
     assert len(err.splitlines()) < 12
+    _print_status(
+        {
+            "experiment": "old",
+            "simulations": 1,
+            "by_status": {"ok": 1},
+            "cycles": [],
+            "accounting": {"designs": {"lhs": {**runs, "cpu_s": 0.0}}, "realisation_runs": {}},
+            "converged": False,
+            "chosen": None,
+        }
+    )
+    assert "cost: 3 runs, 0 CPU s (not recorded for 3)" in capsys.readouterr().err  # a store from before CPU times
