@@ -64,6 +64,7 @@ def main() -> None:
     ap.add_argument("--set", action="append", default=[], dest="sets", help="config override a.b=c")
     ap.add_argument("--cells", default=None, help="only these radius:wind cells, e.g. 7000:20,9000:20")
     ap.add_argument("--criteria", default="U,Q", help="U (unloading), Q (derailment) or both: U,Q")
+    ap.add_argument("--floor-first", action="store_true", help="the lowest speed alone first (cheap where it fails)")
     ap.add_argument("--cache", default="runs/safe_speed_table.jsonl")
     a = ap.parse_args()
     robust = None
@@ -78,6 +79,7 @@ def main() -> None:
         + ("|split" if a.split_band else "")
         # a range other than the default one is another search (rows of the default keep their keys)
         + ("" if (a.speed_min, a.speed_max) == (100.0, 400.0) else f"|speeds {a.speed_min:g}-{a.speed_max:g}")
+        + ("|floor first" if a.floor_first else "")
     )
     only = None if a.cells is None else {(int(r), float(w)) for r, w in (c.split(":") for c in a.cells.split(","))}
     wanted = dict(zip("UQ", CRITERIA, strict=True))
@@ -108,7 +110,7 @@ def main() -> None:
                     res = safe_speed(
                         sc, crit, wind_speed=w, radius=None, speed_range=(a.speed_min / 3.6, a.speed_max / 3.6),
                         tolerance=a.tolerance / 3.6, executor=pool, robust=robust, points=a.points,
-                        split=a.split_band,
+                        split=a.split_band, floor_first=a.floor_first,
                     )  # fmt: skip
                     row = {
                         "key": key,

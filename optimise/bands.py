@@ -6,7 +6,8 @@ where the judged value (the metric, or its aggregate over the realisations) reac
 linear between the highest holding point and the lowest failing one above it. The band
 resamples the seeds with replacement and takes each resample's crossing, so it is not tied to
 the evaluated points. Where a resample holds no evaluated point the crossing is the range's
-floor, and where the failing point failed as a run or was stopped early (no value read to its end:
+floor, where it holds every one the range's ceiling (a search that stopped at a failing floor
+evaluated nothing above it), and where the failing point failed as a run or was stopped early (no value read to its end:
 a complete unloading's ΔQ/Q0 saturates at 1, which would place the crossing too late) it is the
 holding point: a band the seeds cannot support is reported as wide as it is, never narrowed.
 """
@@ -30,9 +31,10 @@ def _judged(row, criterion, robust: RobustSpec | None) -> float:
     return aggregate_values(row, robust, lower_is_worse=criterion.lower_is_worse)
 
 
-def _crossing(xs, judged, criterion, floor: float) -> float:
+def _crossing(xs, judged, criterion, floor: float, ceiling: float) -> float:
     """Where ``judged`` (one value per point ``xs``, nan: failed) reaches the criterion's limit,
-    by the search's rule: below the lowest failing point, from the highest holding one."""
+    by the search's rule: below the lowest failing point, from the highest holding one; the
+    range's ceiling where every point holds (the crossing is not known below it)."""
     holds = np.array([np.isfinite(v) and not criterion.broken_by(v) for v in judged])
     if not holds.any():
         return floor
@@ -42,7 +44,7 @@ def _crossing(xs, judged, criterion, floor: float) -> float:
         return floor
     i = below[np.argmax(xs[below])]
     if not np.isfinite(unsafe):
-        return float(xs[i])
+        return float(ceiling)
     j = int(np.flatnonzero(xs == unsafe)[0])
     vs, vu = judged[i], judged[j]
     if not np.isfinite(vu) or vu == vs:
@@ -73,7 +75,7 @@ def crossing(b: Bracket, criterion, robust: RobustSpec | None) -> float | None:
     if not b.evaluations or b.safe is None:
         return None
     xs, vals = _values(b, robust)
-    return _crossing(xs, np.array([_judged(r, criterion, robust) for r in vals]), criterion, b.lo)
+    return _crossing(xs, np.array([_judged(r, criterion, robust) for r in vals]), criterion, b.lo, b.hi)
 
 
 def bootstrap_band(
@@ -90,6 +92,6 @@ def bootstrap_band(
     answers = []
     for _ in range(n):
         v = vals[:, rng.integers(0, vals.shape[1], vals.shape[1])]
-        answers.append(_crossing(xs, np.array([_judged(r, criterion, robust) for r in v]), criterion, b.lo))
+        answers.append(_crossing(xs, np.array([_judged(r, criterion, robust) for r in v]), criterion, b.lo, b.hi))
     q = (1.0 - level) / 2.0
     return float(np.quantile(answers, q)), float(np.quantile(answers, 1.0 - q))

@@ -45,9 +45,11 @@ class Bracket:
         return b - a
 
 
-def _round_points(b: Bracket, points: int, first: bool) -> list[float]:
-    if first:
-        return list(np.linspace(b.lo, b.hi, points + 2))  # the ends and `points` interior points
+def _round_points(b: Bracket, points: int, floor_first: bool) -> list[float]:
+    if not b.evaluations:  # the ends and `points` interior points, or the floor alone
+        return [b.lo] if floor_first else list(np.linspace(b.lo, b.hi, points + 2))
+    if floor_first and len(b.evaluations) == 1 and b.safe == b.lo:  # the floor held: the rest of that round
+        return list(np.linspace(b.lo, b.hi, points + 2)[1:])
     if b.safe is None or b.unsafe is None:
         return []  # the answer is an end of the range
     return list(np.linspace(b.safe, b.unsafe, points + 2)[1:-1])
@@ -73,8 +75,13 @@ def bracket_search(
     tolerance: float,
     points: int = 2,
     max_rounds: int = 12,
+    floor_first: bool = False,
 ) -> list[Bracket]:
     """Narrow every bracket until its width is ≤ ``tolerance`` (same unit as the brackets).
+
+    ``floor_first``: the range's low end alone first, the rest of the first round only where it
+    holds, so a search whose answer lies below the range costs one point instead of ``points + 2``
+    (one round more where it holds, the same points).
 
     ``evaluate`` takes [(bracket index, x)] and returns, per bracket index, [(x, result)];
     ``criterion.holds(result)`` says whether a result meets the criterion, and its value.
@@ -88,7 +95,7 @@ def bracket_search(
         for i, b in enumerate(brackets):
             if r > 0 and b.width() <= tolerance:
                 continue
-            asks += [(i, float(x)) for x in _round_points(b, points, r == 0)]
+            asks += [(i, float(x)) for x in _round_points(b, points, floor_first)]
         if not asks:
             break
         for i, results in evaluate(asks).items():

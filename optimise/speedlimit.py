@@ -154,11 +154,13 @@ def safe_speed(
     retries: int = 1,
     robust: RobustSpec | None = None,
     split: bool = False,
+    floor_first: bool = False,
 ) -> dict:
     """Highest train speed [m/s] in ``speed_range`` meeting ``criterion`` at natural wind
     ``wind_speed`` [m/s] on curve ``radius`` [m] (None: the track as configured), on the track as
     configured or judged over ``robust``'s realisations; ``split``: the band also for each random
-    source alone (:func:`_source_robusts`), each by a search of its own."""
+    source alone (:func:`_source_robusts`), each by a search of its own; ``floor_first``: the
+    lowest speed alone first (:func:`optimise.bracket.bracket_search`)."""
     check_wind_model(sc)
     check_realisations(sc, robust)
     lo, hi = speed_range
@@ -169,7 +171,9 @@ def safe_speed(
     def search(rs: RobustSpec | None) -> tuple[Bracket, tuple[float, float] | None]:
         """The bracketing search judged over ``rs``'s realisations, and its band."""
         ev = _evaluator(lambda i, v: with_speed(base, v), design_si or {}, executor, retries, criterion, rs)
-        (b,) = bracket_search([Bracket(lo, hi)], ev, criterion, tolerance=tolerance, points=points)
+        (b,) = bracket_search(
+            [Bracket(lo, hi)], ev, criterion, tolerance=tolerance, points=points, floor_first=floor_first
+        )
         return b, bootstrap_band(b, criterion, rs)
 
     def kmh(x):
@@ -214,10 +218,12 @@ def characteristic_wind_curve(
     retries: int = 1,
     robust: RobustSpec | None = None,
     split: bool = False,
+    floor_first: bool = False,
 ) -> dict:
     """Critical natural wind speed [m/s] at each train speed [m/s] (EN 14067-6 characteristic
     wind curve): the highest wind in ``wind_range`` meeting ``criterion``; ``split``: each point's
-    band also for each random source alone (:func:`_source_robusts`)."""
+    band also for each random source alone (:func:`_source_robusts`); ``floor_first``: the lowest
+    wind alone first."""
     check_wind_model(sc)
     check_realisations(sc, robust)
     lo, hi = wind_range
@@ -231,7 +237,10 @@ def characteristic_wind_curve(
     def search(rs: RobustSpec | None) -> tuple[list[Bracket], list]:
         """One bracketing search per train speed judged over ``rs``'s realisations, and their bands."""
         ev = _evaluator(lambda i, w: with_wind(scen[i], w), design_si or {}, executor, retries, criterion, rs)
-        bs = bracket_search([Bracket(lo, hi) for _ in train_speeds], ev, criterion, tolerance=tolerance, points=points)
+        bs = bracket_search(
+            [Bracket(lo, hi) for _ in train_speeds], ev, criterion, tolerance=tolerance, points=points,
+            floor_first=floor_first,
+        )  # fmt: skip
         return bs, [bootstrap_band(x, criterion, rs) for x in bs]
 
     brackets, bands = search(robust)

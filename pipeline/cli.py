@@ -371,6 +371,15 @@ SplitOpt = Annotated[
     ),
 ]
 
+FloorFirstOpt = Annotated[
+    bool,
+    typer.Option(
+        "--floor-first",
+        help="evaluate the range's low end alone first: where it already fails the search ends there (one point "
+        "instead of a round); where it holds, one round more, the same points",
+    ),
+]
+
 
 @app.command("safe-speed")
 def safe_speed_cmd(
@@ -388,6 +397,7 @@ def safe_speed_cmd(
     alpha: AlphaOpt = 0.8,
     sources: SourcesOpt = None,
     split_band: SplitOpt = False,
+    floor_first: FloorFirstOpt = False,
     sets: SetOpt = None,
     workers: Workers = None,
     scheduler: Scheduler = None,
@@ -410,6 +420,7 @@ def safe_speed_cmd(
         scheduler=scheduler,
         robust=robust_spec(track_seeds, aggregate, alpha, sources),
         split=split_band,
+        floor_first=floor_first,
     )
     _emit(result, as_json, _print_safe_speed)
 
@@ -470,6 +481,7 @@ def cwc(
     alpha: AlphaOpt = 0.8,
     sources: SourcesOpt = None,
     split_band: SplitOpt = False,
+    floor_first: FloorFirstOpt = False,
     sets: SetOpt = None,
     workers: Workers = None,
     scheduler: Scheduler = None,
@@ -497,6 +509,7 @@ def cwc(
         scheduler=scheduler,
         robust=robust_spec(track_seeds, aggregate, alpha, sources),
         split=split_band,
+        floor_first=floor_first,
     )
     _emit(result, as_json, _print_cwc)
 

@@ -65,6 +65,7 @@ def run_safe_speed(
     scheduler: str | None = None,
     robust: RobustSpec | None = None,
     split: bool = False,
+    floor_first: bool = False,
 ) -> dict:
     """Highest train speed [km/h] meeting ``metric`` ≤ ``limit`` (comma separated: every one of
     them, :func:`optimise.limits.criteria_from`) at the given wind and radius
@@ -83,6 +84,7 @@ def run_safe_speed(
             points=max(1, getattr(ex, "workers", 2)),
             robust=robust,
             split=split,
+            floor_first=floor_first,
         )
     finally:
         getattr(ex, "close", lambda: None)()
@@ -103,6 +105,7 @@ def run_cwc(
     scheduler: str | None = None,
     robust: RobustSpec | None = None,
     split: bool = False,
+    floor_first: bool = False,
 ) -> dict:
     """Characteristic wind curve: critical natural wind [m/s] per train speed [km/h] (judged over
     ``robust``'s track realisations, if given; ``split``: each band per random source too); writes
@@ -120,6 +123,7 @@ def run_cwc(
             design_si=design_si,
             robust=robust,
             split=split,
+            floor_first=floor_first,
         )
     finally:
         getattr(ex, "close", lambda: None)()

@@ -139,3 +139,25 @@ def test_the_cli_refuses_a_limit_per_criterion_that_does_not_match(quick_path):
     )  # fmt: skip
     assert p.returncode == 2, p.stderr
     assert "--limit '0.8,0.9,1'" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_floor_first_ends_a_failing_search_at_one_point_and_otherwise_finds_the_same_answer():
+    """The range's low end alone first: a threshold below the range costs one evaluation instead of
+    the first round's three; above it, the same points and answer as the usual search, one round
+    more. A band that the single failing floor cannot support reaches the range's top."""
+    crit = Criterion("en14067_unloading", 0.9)
+    for thr in (13.3, 27.0, 41.9, 60.0):
+        (usual,) = bracket_search([Bracket(5.0, 50.0)], _linear(thr), crit, tolerance=4.0, points=1)
+        (first,) = bracket_search([Bracket(5.0, 50.0)], _linear(thr), crit, tolerance=4.0, points=1, floor_first=True)
+        assert sorted(e["x"] for e in first.evaluations) == sorted(e["x"] for e in usual.evaluations)
+        assert (first.safe, first.unsafe) == (usual.safe, usual.unsafe)
+    (b,) = bracket_search([Bracket(5.0, 50.0)], _linear(2.0), crit, tolerance=4.0, points=1, floor_first=True)
+    assert [e["x"] for e in b.evaluations] == [5.0] and b.safe is None and b.unsafe == 5.0
+    spec = RobustSpec((1, 2, 3, 4, 5), "quantile", alpha=0.8)
+    seeds = {
+        str(s): {"status": "ok", "value": v} for s, v in zip(spec.track_seeds, (0.5, 0.6, 0.7, 0.95, 1.2), strict=True)
+    }
+    b = Bracket(5.0, 50.0, unsafe=5.0, evaluations=[{"x": 5.0, "value": 1.0, "holds": False, "status": "ok",
+                                                      "realisations": seeds}])  # fmt: skip
+    lo, hi = bootstrap_band(b, crit, spec, n=400)
+    assert lo == 5.0 and hi == 50.0  # resamples that hold at the floor: not known below the top
