@@ -130,13 +130,17 @@ def _shortlist(doc, chosen: Decision, by_id: dict) -> None:
     rank_sim = {j: r + 1 for r, j in enumerate(sorted(ok, key=lambda j: sim_scores[j]))}
     reused = sum(1 for e in short if by_id.get(e.simulation_id, {}).get("origin") != "candidate")
     pick = next((j for j, e in enumerate(short) if e.simulation_id == chosen.simulation_id), None)
+    broke = any(e.score_simulated is None and e.status == "ok" for e in short)  # ran, but broke a constraint
     doc.para(
         f"Chosen on simulations (optimiser.decision.confirm: {len(short)}): the {len(short)} front designs with "
         f"the best predicted {name} were simulated ({reused} of them already by the loop, at no cost) and the one "
         f"with the best simulated {name} was "
         + ("chosen" if pick is not None else "beaten by a design simulated before (above)")
-        + f". The surrogate's favourite ranked "
-        f"{rank_sim.get(0, '–')} of {len(ok)} on simulation"
+        + (
+            f". The surrogate's favourite ranked {rank_sim.get(0, '–')} of {len(ok)} on simulation"
+            if ok
+            else f". None of the {len(short)} met {'the constraints' if broke else 'its run'} on simulation"
+        )
         + (f"; the chosen design ranked {pick + 1} on prediction." if pick is not None else ".")
         + " Lower is preferred; the ranks on simulation are among the shortlist."
     )
@@ -148,7 +152,7 @@ def _shortlist(doc, chosen: Decision, by_id: dict) -> None:
                 f"{e.score_predicted:.4g}",
                 "–" if e.score_simulated is None else f"{e.score_simulated:.4g}",
                 str(rank_sim.get(j, "–")),
-                e.status,
+                e.status + (", breaks a constraint" if e.score_simulated is None and e.status == "ok" else ""),
                 "chosen" if j == pick else "",
             ]
             for j, e in enumerate(short)

@@ -404,6 +404,10 @@ def test_an_optimistic_front_is_warned_about(tmp_path):
 
     assert "optimistic" in html([0.598, 0.598, 0.598], [0.735, 0.731, 0.772])  # the real GP loop's case
     assert "optimistic" not in html([0.6095, 0.6096, 0.6107], [0.6104, 0.6109, 0.6099])  # the ensemble's
+    # shortlisted runs that ran but broke a constraint (no simulated score) are said to, not ranked "– of 0"
+    broke = html([0.95, 0.951], [None, None])
+    assert "None of the 2 met the constraints on simulation" in broke and "ok, breaks a constraint" in broke
+    assert "of 0" not in broke
 
 
 def test_the_train_figure_draws_every_car_with_its_ratios():
