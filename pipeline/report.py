@@ -131,16 +131,23 @@ def _shortlist(doc, chosen: Decision, by_id: dict) -> None:
     reused = sum(1 for e in short if by_id.get(e.simulation_id, {}).get("origin") != "candidate")
     pick = next((j for j, e in enumerate(short) if e.simulation_id == chosen.simulation_id), None)
     broke = any(e.score_simulated is None and e.status == "ok" for e in short)  # ran, but broke a constraint
-    doc.para(
+    head = (
         f"Chosen on simulations (optimiser.decision.confirm: {len(short)}): the {len(short)} front designs with "
-        f"the best predicted {name} were simulated ({reused} of them already by the loop, at no cost) and the one "
-        f"with the best simulated {name} was "
-        + ("chosen" if pick is not None else "beaten by a design simulated before (above)")
-        + (
-            f". The surrogate's favourite ranked {rank_sim.get(0, '–')} of {len(ok)} on simulation"
-            if ok
-            else f". None of the {len(short)} met {'the constraints' if broke else 'its run'} on simulation"
+        f"the best predicted {name} were simulated ({reused} of them already by the loop, at no cost)"
+    )
+    if ok:
+        body = (
+            f" and the one with the best simulated {name} was "
+            + ("chosen" if pick is not None else "beaten by a design simulated before (above)")
+            + f". The surrogate's favourite ranked {rank_sim.get(0, '–')} of {len(ok)} on simulation"
         )
+    else:
+        body = f"; none of them met {'the constraints' if broke else 'its run'} on simulation, so " + (
+            "a design simulated before (above) was chosen" if pick is None else "the best predicted one was kept"
+        )
+    doc.para(
+        head
+        + body
         + (f"; the chosen design ranked {pick + 1} on prediction." if pick is not None else ".")
         + " Lower is preferred; the ranks on simulation are among the shortlist."
     )

@@ -406,7 +406,8 @@ def test_an_optimistic_front_is_warned_about(tmp_path):
     assert "optimistic" not in html([0.6095, 0.6096, 0.6107], [0.6104, 0.6109, 0.6099])  # the ensemble's
     # shortlisted runs that ran but broke a constraint (no simulated score) are said to, not ranked "– of 0"
     broke = html([0.95, 0.951], [None, None])
-    assert "None of the 2 met the constraints on simulation" in broke and "ok, breaks a constraint" in broke
+    assert "none of them met the constraints on simulation, so the best predicted one was kept" in broke
+    assert "ok, breaks a constraint" in broke
     assert "of 0" not in broke
 
 
