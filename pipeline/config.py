@@ -458,15 +458,9 @@ def _expand(path: Path, raw: dict, parsed: list) -> tuple[dict, dict]:
             _apply_override(data, p, v, text)
     for key_path in INCLUDES:
         sec = data.get(key_path[0])
-        if isinstance(sec, dict) and isinstance(sec.get(key_path[1]), dict) and "extends" in sec[key_path[1]]:
-            where = ".".join(key_path)
-            inc, sub = _extend_include(sec[key_path[1]], path.parent, where)
-        elif isinstance(sec, dict) and isinstance(sec.get(key_path[1]), str):
-            inc = (path.parent / sec[key_path[1]]).resolve()
-            sub = _read_yaml(inc)
-        else:
-            inc = None
-        if inc is not None:
+        got = _include(sec.get(key_path[1]), path.parent, ".".join(key_path)) if isinstance(sec, dict) else None
+        if got is not None:
+            inc, sub = got
             if key_path == ("scenario", "wind"):
                 _read_aero_table(sub, inc.parent)
             if "base_dir" in INCLUDES[key_path].model_fields:
@@ -486,10 +480,16 @@ def _expand(path: Path, raw: dict, parsed: list) -> tuple[dict, dict]:
     return data, sources
 
 
-def _extend_include(node: dict, where_dir: Path, field: str) -> tuple[Path, dict]:
-    """An included section written as ``{extends: file.yaml, …changes}``: the file (relative to
-    ``where_dir``) with the changes merged over it key by key, read as that file (its relative paths,
-    and any the changes give, relative to the file's folder)."""
+def _include(node: Any, where_dir: Path, field: str) -> tuple[Path, dict] | None:
+    """An included section: a file name, or ``{extends: file.yaml, …changes}`` (the file with the
+    changes merged over it key by key), relative to ``where_dir``, read as that file (its relative
+    paths, and any the changes give, relative to the file's folder): (the file, its data); None for
+    an inline mapping."""
+    if isinstance(node, str):
+        inc = (where_dir / node).resolve()
+        return inc, _read_yaml(inc)
+    if not isinstance(node, dict) or "extends" not in node:
+        return None
     base = node["extends"]
     if not isinstance(base, str):
         raise ConfigError(f"{field}.extends: expected a file name, got {base!r}")
@@ -500,22 +500,21 @@ def _extend_include(node: dict, where_dir: Path, field: str) -> tuple[Path, dict
 
 
 def _expand_train_cars(train: Any, path: Path) -> None:
-    """Read each car's wind and vehicle files (paths relative to the train file ``path``; a mapping
-    with ``extends: file.yaml`` changes that file) into the train."""
+    """Read each car's wind and vehicle files (paths relative to the train file ``path``; a wind
+    mapping with ``extends: file.yaml`` changes that file) into the train."""
     cars = train.get("cars") if isinstance(train, dict) else None
     for i, car in enumerate(cars if isinstance(cars, list) else []):
-        if isinstance(car, dict) and isinstance(car.get("wind"), dict) and "extends" in car["wind"]:
-            inc, car["wind"] = _extend_include(car["wind"], path.parent, f"train.cars[{i}].wind")
+        if not isinstance(car, dict):
+            continue
+        wind = _include(car.get("wind"), path.parent, f"train.cars[{i}].wind")
+        if wind is not None:
+            inc, car["wind"] = wind
             _read_aero_table(car["wind"], inc.parent)
-        elif isinstance(car, dict) and isinstance(car.get("wind"), str):
-            inc = (path.parent / car["wind"]).resolve()
-            car["wind"] = _read_yaml(inc)
-            _read_aero_table(car["wind"], inc.parent)
-        elif isinstance(car, dict) and isinstance(car.get("wind"), dict):
+        elif isinstance(car.get("wind"), dict):
             _read_aero_table(car["wind"], path.parent)
-        if isinstance(car, dict) and isinstance(car.get("vehicle"), str):
-            inc = (path.parent / car["vehicle"]).resolve()
-            car["vehicle"] = {**_read_yaml(inc), "base_dir": str(inc.parent)}
+        if isinstance(car.get("vehicle"), str):
+            inc, vehicle = _include(car["vehicle"], path.parent, f"train.cars[{i}].vehicle")
+            car["vehicle"] = {**vehicle, "base_dir": str(inc.parent)}
 
 
 CASE_KEYS = ("name", "set", "safety", "realisations")

@@ -130,7 +130,7 @@ def _shortlist(doc, chosen: Decision, by_id: dict) -> None:
     rank_sim = {j: r + 1 for r, j in enumerate(sorted(ok, key=lambda j: sim_scores[j]))}
     reused = sum(1 for e in short if by_id.get(e.simulation_id, {}).get("origin") != "candidate")
     pick = next((j for j, e in enumerate(short) if e.simulation_id == chosen.simulation_id), None)
-    broke = any(e.score_simulated is None and e.status == "ok" for e in short)  # ran, but broke a constraint
+    broke = {j for j, e in enumerate(short) if e.score_simulated is None and e.status == "ok"}  # ran, broke a bound
     head = (
         f"Chosen on simulations (optimiser.decision.confirm: {len(short)}): the {len(short)} front designs with "
         f"the best predicted {name} were simulated ({reused} of them already by the loop, at no cost)"
@@ -159,7 +159,7 @@ def _shortlist(doc, chosen: Decision, by_id: dict) -> None:
                 f"{e.score_predicted:.4g}",
                 "–" if e.score_simulated is None else f"{e.score_simulated:.4g}",
                 str(rank_sim.get(j, "–")),
-                e.status + (", breaks a constraint" if e.score_simulated is None and e.status == "ok" else ""),
+                e.status + (", breaks a constraint" if j in broke else ""),
                 "chosen" if j == pick else "",
             ]
             for j, e in enumerate(short)
