@@ -25,9 +25,15 @@
 #   benchmark's is taken as what the gauge was checked for, an ASSUMPTION).
 # The short cases run at a 2 ms step (docs/benchmarks.md, "The wind's axes and the step": 2 ms reads
 # percentiles 3-5 % low with a near-constant offset, so the benchmark-relative constraints compare
-# like with like); ride and curving on the first training realisation only; verification runs every
-# case on every unseen realisation, and the decision recommends only a design that meets every
-# constraint on all of them.
+# like with like); ride and the R 7000 m curve on the first training realisation only, the R 400 m
+# curve on all three (its guiding force scatters between realisations by more than the 10 % margin);
+# verification runs every case on every unseen realisation, and the decision recommends only a design
+# that meets every constraint on all of them.
+# The race screens on the crosswind case alone (race: promoted): every design's first rung is the
+# crosswind case on one realisation; the other disciplines' cases run on the designs promoted past it
+# (the best third), so they are measured where a design can still be chosen, at about a third of
+# their cost when every design ran them. A constraint not measured yet breaks nothing at the first
+# rung's promotion; the surrogate learns each constrained metric from the designs it was measured on.
 extends: paper_severe_adaptive.yaml
 name: paper-severe-disciplines
 description: >
@@ -39,6 +45,7 @@ load_cases:
   - name: crosswind
   - name: stability           # EN 14363: 1.1 x the design speed, no wind, the track irregularity and a kick
     safety: false
+    race: promoted
     realisations: 3
     aggregate: max
     set:
@@ -50,6 +57,7 @@ load_cases:
       scenario.track.conicity_claim: {min: 0.15, max: 0.22}
   - name: stability_worn      # the same at the worn-wheel end of service: the gauge narrowed to 1431 mm
     safety: false
+    race: promoted
     realisations: 3
     aggregate: max
     set:
@@ -62,6 +70,7 @@ load_cases:
       scenario.track.conicity_claim: {min: 0.30, max: 0.40}
   - name: critical            # nonlinear critical speed: a run-down 450 -> 250 km/h after a kick, ideal track
     safety: false
+    race: promoted
     set:
       scenario.speed: 450 km/h
       scenario.run_down: {end_speed: 250 km/h, start_time: 2 s}
@@ -74,6 +83,7 @@ load_cases:
       scenario.solver.end_time: 10 s
   - name: critical_worn       # the same on the gauge narrowed to 1431 mm
     safety: false
+    race: promoted
     set:
       scenario.speed: 450 km/h
       scenario.run_down: {end_speed: 250 km/h, start_time: 2 s}
@@ -87,6 +97,7 @@ load_cases:
       scenario.solver.end_time: 10 s
   - name: ride                # GB/T 5599 Sperling W at the design speed, no wind
     safety: false
+    race: promoted
     realisations: 1
     set:
       scenario.wind.scale: 0
@@ -94,7 +105,8 @@ load_cases:
       scenario.solver.end_time: 8 s
   - name: curve400            # EN 14363 test zone 4: R 400 m, cant 150 mm, 100 km/h (cant deficiency 145 mm)
     safety: false
-    realisations: 1
+    race: promoted
+    realisations: 3           # one realisation misjudged the guiding force by a factor the unseen seeds did not bear out
     set:
       scenario.track: tracks/curve_r400_tbt3352.yaml
       scenario.speed: 100 km/h
@@ -103,6 +115,7 @@ load_cases:
       scenario.solver.end_time: 8 s
   - name: curve7000           # the high-speed curve at the design speed (its balance speed), no wind
     safety: false
+    race: promoted
     realisations: 1
     set:
       scenario.track: tracks/curve_r7000_tbt3352.yaml

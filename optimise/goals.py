@@ -116,6 +116,11 @@ class Bounded:
         G = self.g(Y)
         return np.all(G <= 0, axis=1) & np.all(np.isfinite(G), axis=1)
 
+    def broken(self, Y: np.ndarray) -> np.ndarray:
+        """(n,) bool: some measured constraint broken (a NaN value, not measured, breaks none)."""
+        G = self.g(Y)
+        return np.any(np.where(np.isfinite(G), G, 0.0) > 0, axis=1)
+
     def one(self, j: int) -> Bounded:
         """The j-th constraint alone, on column 0 (a single metric's values as (n, 1))."""
         return Bounded((0,), (self.senses[j],), (self.bounds[j],), (self.names[j],))

@@ -284,7 +284,7 @@ def _resimulate(
     log(f"cycle {c}: re-simulating {len(idx)} of {len(Fc)} candidate solutions")
     Ysim = evaluator(Xc[idx], origin="infill", cycle=c)
     Ysim, full = (Ysim.Y, Ysim.full) if isinstance(Ysim, Simulated) else (Ysim, np.ones(len(Ysim), bool))
-    ok = np.all(np.isfinite(Ysim), axis=1)
+    ok = np.all(np.isfinite(Ysim[:, : len(limits)]), axis=1)  # a race's constraint cases may not have run
     n_failed = int((~ok).sum())
     P = Fc[idx] if not len(constraints) else model.predict(Xc[idx])[0]  # the objectives as F, then the rest
     crit = cycle_criterion(P[full], Ysim[full], limits, constraints)

@@ -21,6 +21,12 @@ its own (``case_aggregates``: a stability case held on its worst realisation). V
 A case without random inputs (a run-down on ideal track) is the same run on every realisation:
 its scenario is not reseeded, so its model hash is one and the store keeps one run of it.
 
+A race (successive halving over the realisations) may screen the designs on the safety cases alone
+and run a case of another discipline only on the designs it promotes past its first rung
+(``promoted``): :meth:`EvaluationPlan.screening` is the plan of that first rung, the promoted cases
+left out and the kept cases' metrics still under ``<case>.<metric>``, so a constraint measured in a
+kept case is judged there too.
+
 Realisations are common random numbers: the k-th realisation is the same seed for every design, so
 differences between designs are paired. A plan whose track has no random realisations but asks for
 seeds is refused when it is made (:class:`PlanError`).
@@ -28,7 +34,7 @@ seeds is refused when it is made (:class:`PlanError`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from sim.errors import InputError
 from sim.params import Scenario
@@ -62,6 +68,8 @@ class EvaluationPlan:
     own: frozenset[str] = frozenset()  # cases whose metrics stay under '<case>.<metric>' only
     case_seeds: tuple[tuple[str, int], ...] = ()  # (case, n): that case runs on the first n seeds only
     case_aggregates: tuple[tuple[str, CaseAggregate], ...] = ()  # (case, how its metrics aggregate over seeds)
+    promoted: frozenset[str] = frozenset()  # cases a race runs only on the designs past its first rung
+    named: bool = False  # keep '<case>.<metric>' names with one case (a screening plan of a multi-case one)
 
     def __post_init__(self):
         if not self.cases:
@@ -69,7 +77,7 @@ class EvaluationPlan:
         names = [n for n, _ in self.cases]
         if len(set(names)) != len(names):
             raise PlanError(f"load case names must be distinct, got {names}")
-        for name in [*self.own, *(c for c, _ in self.case_seeds)]:
+        for name in [*self.own, *(c for c, _ in self.case_seeds), *self.promoted]:
             if name not in names:
                 raise PlanError(f"load case {name!r} is not one of the plan's cases {names}")
         if self.own and len(self.own) == len(names):
@@ -82,6 +90,11 @@ class EvaluationPlan:
                 )
             if n < 1:
                 raise PlanError(f"load case {name!r}: realisations must be >= 1, got {n}")
+        for name in sorted(self.promoted - self.own):
+            raise PlanError(
+                f"load case {name!r}: race: promoted: only a case of another discipline (safety: false) may be left "
+                "out of a race's first rung; the safety metrics are the objectives every design is ranked on"
+            )
         for name, how in self.case_aggregates:
             if name not in names:
                 raise PlanError(f"load case {name!r} is not one of the plan's cases {names}")
@@ -105,19 +118,25 @@ class EvaluationPlan:
     def on_seeds(self, seeds: tuple[int, ...]) -> EvaluationPlan:
         """The same cases and aggregate on other realisations (e.g. the verification seeds), every
         case on every one of them."""
-        return EvaluationPlan(self.cases, self.robust, tuple(seeds), self.own, (), self.case_aggregates)
+        return replace(self, seeds=tuple(seeds), case_seeds=())
 
     def first(self, n: int) -> EvaluationPlan:
         """The same plan on its first ``n`` realisations only (successive halving's first rung)."""
-        return EvaluationPlan(self.cases, self.robust, tuple(self.seeds[:n]), self.own, self.case_seeds,
-                              self.case_aggregates)  # fmt: skip
+        return replace(self, seeds=tuple(self.seeds[:n]))
 
     def at(self, fidelity: Fidelity | None) -> EvaluationPlan:
         """The same plan with every load case at a cheaper ``fidelity`` (None: this plan)."""
         if fidelity is None:
             return self
-        cases = tuple((name, fidelity.apply(name, sc)) for name, sc in self.cases)
-        return EvaluationPlan(cases, self.robust, self.seeds, self.own, self.case_seeds, self.case_aggregates)
+        return replace(self, cases=tuple((name, fidelity.apply(name, sc)) for name, sc in self.cases))
+
+    def screening(self) -> EvaluationPlan:
+        """The plan of a race's first rung: the cases ``promoted`` left out (this plan when none are),
+        the kept cases' metrics under their own names as in the whole plan."""
+        if not self.promoted:
+            return self
+        kept = [n for n, _ in self.cases if n not in self.promoted]
+        return replace(self.only(kept), promoted=frozenset(), named=len(self.cases) > 1)
 
     def only(self, names) -> EvaluationPlan:
         """The same plan with the load cases ``names`` only (a screening's cheaper subset)."""
@@ -130,9 +149,9 @@ class EvaluationPlan:
         own = frozenset(self.own & keep)
         if own == keep:  # no safety case left: the kept cases' metrics under their own names only
             own = frozenset()
-        return EvaluationPlan(cases, self.robust, self.seeds, own,
-                              tuple((n, k) for n, k in self.case_seeds if n in keep),
-                              tuple((n, a) for n, a in self.case_aggregates if n in keep and n in own))  # fmt: skip
+        return replace(self, cases=cases, own=own, case_seeds=tuple((n, k) for n, k in self.case_seeds if n in keep),
+                       case_aggregates=tuple((n, a) for n, a in self.case_aggregates if n in keep and n in own),
+                       promoted=frozenset(self.promoted & keep))  # fmt: skip
 
     def fixed(self, name: str) -> bool:
         """Whether load case ``name`` has no random input acting among the plan's sources (the same run
@@ -170,7 +189,7 @@ class EvaluationPlan:
         for j, seed in enumerate(self.seeds):
             part = results[start : start + counts[j]]
             start += counts[j]
-            if len(self.cases) == 1:
+            if len(self.cases) == 1 and not self.named:
                 out.append((seed, part[0]))
             else:
                 names = [c for c, _ in self._cases_on(j)]

@@ -45,8 +45,9 @@ def condition_gp(kernel, u: np.ndarray, y: np.ndarray, *, seed: int, optimise: b
 
 
 class GPSurrogate(SurrogateBase):
-    """One GP per output; with ``gp_hyper_max`` the kernel is fitted on a seeded subset of at most
-    that many samples (the likelihood's O(n³) per step bounded), then conditioned on every sample."""
+    """One GP per output, on the samples that output was measured on (finite); with ``gp_hyper_max``
+    the kernel is fitted on a seeded subset of at most that many samples (the likelihood's O(n³) per
+    step bounded), then conditioned on every sample."""
 
     def fit(self, X, Y, weights=None) -> GPSurrogate:
         if weights is not None and np.ptp(self._weights(weights, len(X))) > 0:
@@ -74,10 +75,12 @@ class GPSurrogate(SurrogateBase):
                     nu=2.5,
                 )
                 kernel = ConstantKernel(1.0) * matern + WhiteKernel(1e-4, noise_level_bounds=(1e-10, 1e-1))
+                have = np.isfinite(t[:, j])  # the samples this output was measured on
+                fit_rows = sub[have[sub]]
                 try:
-                    gp = condition_gp(kernel, u[sub], t[sub, j], seed=self.settings.seed, optimise=True)
-                    if len(sub) < len(u):
-                        gp = condition_gp(gp.kernel_, u, t[:, j], seed=self.settings.seed, optimise=False)
+                    gp = condition_gp(kernel, u[fit_rows], t[fit_rows, j], seed=self.settings.seed, optimise=True)
+                    if len(fit_rows) < have.sum():
+                        gp = condition_gp(gp.kernel_, u[have], t[have, j], seed=self.settings.seed, optimise=False)
                 except SurrogateFitError as exc:
                     raise SurrogateFitError(f"output {self.names_out[j]!r}: {exc}") from None
                 self.gps_.append(gp)

@@ -50,8 +50,9 @@ def train_network(
     x: np.ndarray, t: np.ndarray, s: Settings, seed: int, cube: Cube, weights: np.ndarray | None = None
 ) -> tuple[MLP, dict]:
     """One network on designs x (n, d) and targets t (n, m): RMSprop, MSE (each sample's squared
-    error times its weight (n,), e.g. the realisations behind its target, when given), early stopping
-    on a seeded validation split (none below 10 samples: then on the training loss)."""
+    error times its weight (n,), e.g. the realisations behind its target, when given; a target not
+    measured (NaN) left out of the loss), early stopping on a seeded validation split (none below 10
+    samples: then on the training loss)."""
     torch.manual_seed(seed)
     gen = np.random.default_rng(seed)
     n = len(x)
@@ -59,14 +60,19 @@ def train_network(
     n_val = int(round(s.validation_fraction * n)) if n >= 10 else 0
     val, tr = idx[:n_val], idx[n_val:]
     X = torch.as_tensor(x, dtype=torch.float64)
-    T = torch.as_tensor(t, dtype=torch.float64)
+    measured = np.isfinite(t)
+    T = torch.as_tensor(np.where(measured, t, 0.0), dtype=torch.float64)
     net = MLP(t.shape[1], list(s.hidden), list(s.activations), cube).to(torch.float64)
     opt = torch.optim.RMSprop(net.parameters(), lr=s.learning_rate, alpha=s.rho)
     W = torch.ones(n, dtype=torch.float64) if weights is None else torch.as_tensor(weights, dtype=torch.float64)
+    M = None if measured.all() else torch.as_tensor(measured, dtype=torch.float64)
 
     def loss_fn(pred, target, rows):
         w = W[rows]
-        return ((pred - target) ** 2 * w[:, None]).sum() / (w.sum() * target.shape[1])
+        if M is None:
+            return ((pred - target) ** 2 * w[:, None]).sum() / (w.sum() * target.shape[1])
+        wm = w[:, None] * M[rows]  # each target's weight, 0 where not measured
+        return ((pred - target) ** 2 * wm).sum() / wm.sum().clamp_min(1e-300)
 
     best, best_state, since = float("inf"), None, 0
     bs = s.batch_size or len(tr)

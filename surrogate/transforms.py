@@ -7,7 +7,8 @@ Outputs (:class:`OutputChain`): steps applied in order and undone in reverse —
 (a metric clipped, e.g. Q/P at 1.5: spikes as P -> 0 would wreck the fit; not invertible, so
 the model predicts the capped metric), :class:`Divide` (fixed scales, e.g. a force / 200 kN),
 :class:`Log` (fit log y) and :class:`Standardise` (z-score, fitted on the data). The inverse also
-carries a predictive spread through, to first order (d(e^u) = e^u du).
+carries a predictive spread through, to first order (d(e^u) = e^u du). An output not measured on a
+sample (NaN: a load case a race ran on promoted designs only) stays NaN through every step.
 """
 
 from __future__ import annotations
@@ -87,6 +88,9 @@ class Standardise:
 
     @classmethod
     def fitted(cls, y):
+        """Fitted on targets y (n, m), each column over its measured (finite) values."""
+        if np.isnan(y).any():
+            return cls(np.nanmean(y, axis=0), np.maximum(np.nanstd(y, axis=0), 1e-12))
         return cls(y.mean(axis=0), np.maximum(y.std(axis=0), 1e-12))
 
     def forward(self, y):

@@ -59,6 +59,9 @@ def test_bounded_constraints_are_scaled_by_their_bound_and_a_nan_row_is_not_met(
         ("", "load_cases:\n  - name: a\n  - name: b\n    safety: maybe\n", r"safety = 'maybe': expected true or false"),
         ("", "load_cases:\n  - name: a\n  - name: b\n    safety: false\n    realisations: 0\n", r"realisations = 0"),
         ("", "load_cases:\n  - name: a\n    safety: false\n", r"at least one must be a safety case"),
+        ("", CASES + "    race: later\n", r"\(ride\): race = 'later': expected one of \['every', 'promoted'\]"),
+        ("", "load_cases:\n  - name: a\n  - name: b\n    race: promoted\n", r"race = 'promoted' with safety: true"),
+        ("", CASES + "    race: promoted\n", r"\[1\] \(ride\): race = 'promoted': the study races no designs"),
     ],
 )  # fmt: skip
 def test_bad_constraints_and_cases_are_refused_naming_the_field(tmp_path, text, cases, message):
@@ -83,12 +86,15 @@ def test_the_disciplines_study_config_is_valid_and_its_constraints_name_its_case
     assert 0.13 < deficiency < 0.16
     plan = loaded.plan()
     runs = plan.runs()
-    # three realisations of the crosswind case and of both stability cases; ride and curving on the first
-    # only; a run-down on ideal track is one run, the same on every realisation
-    assert len(runs) == 3 * 5 + 3
+    # three realisations of the crosswind case, of both stability cases and of the R 400 m curve; ride and
+    # the R 7000 m curve on the first only; a run-down on ideal track is one run, the same on every realisation
+    assert len(runs) == 3 * 6 + 2
     from sim.simulate import model_hash
 
-    assert len({model_hash(r.scenario) for r in runs}) == 3 * 3 + 2 + 3
+    assert len({model_hash(r.scenario) for r in runs}) == 3 * 4 + 2 + 2
+    # the race screens on the crosswind case alone; the other disciplines run on the promoted designs
+    assert set(loaded.promoted) == set(loaded.own)
+    assert [n for n, _ in plan.first(1).screening().cases] == ["crosswind"]
     assert [n for n, _ in plan.cases if plan.fixed(n)] == ["critical", "critical_worn"]
     assert dict(plan.case_aggregates)["stability"].aggregate == "max"
 

@@ -218,17 +218,19 @@ def _expand_train_cars(train: Any, path: Path) -> None:
             car["vehicle"] = {**vehicle, "base_dir": str(inc.parent)}
 
 
-CASE_KEYS = ("name", "set", "safety", "realisations", "aggregate")
+CASE_KEYS = ("name", "set", "safety", "realisations", "aggregate", "race")
+RACE = ("every", "promoted")  # a load case's place in a race: on every design, or on the promoted ones only
 
 
 def _case_overrides(i: int, case: Any) -> tuple[str, list]:
-    """A load case ``{name, set: {scenario.dotted.path: value}, safety, realisations, aggregate}`` as
-    parsed overrides."""
+    """A load case ``{name, set: {scenario.dotted.path: value}, safety, realisations, aggregate, race}``
+    as parsed overrides."""
     where = f"load_cases[{i}]"
     if not isinstance(case, dict) or set(case) - set(CASE_KEYS) or not isinstance(case.get("name"), str):
         raise ConfigError(
             f"{where}: expected {{name: text, set: {{scenario.dotted.path: value, …}}, safety: true|false, "
-            f"realisations: n, aggregate: max | 'quantile 0.9' | …}} (keys {list(CASE_KEYS)}), got {case!r}"
+            f"realisations: n, aggregate: max | 'quantile 0.9' | …, race: every | promoted}} (keys {list(CASE_KEYS)}), "
+            f"got {case!r}"
         )
     if "." in case["name"]:
         raise ConfigError(
@@ -236,6 +238,14 @@ def _case_overrides(i: int, case: Any) -> tuple[str, list]:
         )
     if not isinstance(case.get("safety", True), bool):
         raise ConfigError(f"{where} ({case['name']}): safety = {case['safety']!r}: expected true or false")
+    race = case.get("race", "every")
+    if race not in RACE:
+        raise ConfigError(f"{where} ({case['name']}): race = {race!r}: expected one of {list(RACE)}")
+    if race == "promoted" and case.get("safety", True):
+        raise ConfigError(
+            f"{where} ({case['name']}): race = 'promoted' with safety: true: only a case of another discipline "
+            "(safety: false) may skip a race's first rung; every design is ranked on the safety cases"
+        )
     n = case.get("realisations")
     if n is not None and (not isinstance(n, int) or isinstance(n, bool) or n < 1):
         raise ConfigError(f"{where} ({case['name']}): realisations = {n!r}: expected a whole number >= 1")
@@ -299,8 +309,9 @@ def load(path: str | Path, overrides: list[str] | tuple[str, ...] = (), *, assum
     own = [c["name"] for c in cases_raw or () if not c.get("safety", True)]
     case_seeds = [(c["name"], c["realisations"]) for c in cases_raw or () if c.get("realisations") is not None]
     case_aggs = _case_aggregates(cases_raw or (), exp, path)
+    promoted = [c["name"] for c in cases_raw or () if c.get("race", "every") == "promoted"]
     loaded = Loaded(experiment=exp, path=path, resolved=resolved, cases=cases, own=own, case_seeds=case_seeds,
-                    case_aggregates=case_aggs, overrides=list(overrides),
+                    case_aggregates=case_aggs, promoted=promoted, overrides=list(overrides),
                     sources={".".join(k): str(v) for k, v in sources.items()})  # fmt: skip
     _check_loaded(loaded, path)
     return loaded
@@ -341,6 +352,12 @@ def _check_loaded(loaded: Loaded, path: Path) -> None:
         raise ConfigError(f"{path}: load_cases / robust.track_seeds: {exc}") from None
     _check_constraints(loaded, path)
     rob = loaded.experiment.robust
+    if loaded.promoted and (rob is None or not (rob.sample_rungs or rob.infill_rungs)):
+        i = [n for n, _ in loaded.scenarios].index(loaded.promoted[0])
+        raise ConfigError(
+            f"{path}: load_cases[{i}] ({loaded.promoted[0]}): race = 'promoted': the study races no designs (give "
+            "robust.rungs, robust.initial_seeds or robust.infill_rungs); without a race every design runs every case"
+        )
     if rob is not None and (rob.sample_rungs or rob.infill_rungs) and loaded.experiment.surrogate.kind == "gp":
         field = "robust.initial_seeds" if rob.initial_seeds else "robust.rungs" if rob.rungs else "robust.infill_rungs"
         raise ConfigError(

@@ -17,13 +17,14 @@ from sim.metrics import METRIC_KEYS
 
 def metric_array(rows: list[dict], names: list[str] | tuple[str, ...] = METRIC_KEYS) -> np.ndarray:
     """Metrics ``names`` (default the five safety metrics; their units) of stored simulation rows as
-    an (n, m) array, NaN rows where not 'ok' or where a metric is missing."""
+    an (n, m) array: NaN rows where not 'ok', NaN where a metric was not measured (a load case a race
+    runs on promoted designs only)."""
 
     def row(r):
         m = r["metrics"] or {}
-        if r["status"] != "ok" or any(k not in m for k in names):
+        if r["status"] != "ok":
             return [np.nan] * len(names)
-        return [m[k] for k in names]
+        return [m.get(k, np.nan) for k in names]
 
     return np.array([row(r) for r in rows], dtype=float).reshape(-1, len(names))
 

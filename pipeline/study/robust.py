@@ -54,13 +54,17 @@ def simulate_robust(
     progress=None,
     n_seeds: int | None = None,
     fidelity: Fidelity | None = None,
+    screening: bool = False,
 ) -> list[int]:
     """Plan designs X (k, d) and simulate each on every training seed (or the first ``n_seeds``) ×
-    load case, at the study's fidelity or a cheaper one (its runs' role 'screen'); a design's row gets
+    load case (``screening``: a race's first rung, without the cases it runs on promoted designs
+    only), at the study's fidelity or a cheaper one (its runs' role 'screen'); a design's row gets
     the aggregate of its per-seed metrics (each worst over the load cases), the number of
     realisations it stands on and its fidelity."""
     spec, space, store = study.robust, study.space, study.store
     ep = (study.plan if n_seeds is None else study.plan.first(n_seeds)).at(fidelity)
+    if screening:
+        ep = ep.screening()
     role = "train" if fidelity is None else "screen"
     ev = evaluator(study, executor)
     designs, plan = [], []

@@ -26,12 +26,15 @@ def simulate_designs(
     progress=None,
     n_seeds: int | None = None,
     fidelity: Fidelity | None = None,
+    screening: bool = False,
 ) -> list[int]:
     """Plan designs X (k, d) in the store and simulate those not already done (with a ``robust``
     section: each on every training seed, or on the first ``n_seeds``, at the study's fidelity or a
-    cheaper one, aggregated; pipeline/study/robust.py)."""
+    cheaper one, aggregated, ``screening`` without the cases a race runs on promoted designs only;
+    pipeline/study/robust.py)."""
     if study.robust is not None:
-        return simulate_robust(study, X, origin, cycle, executor, progress, n_seeds=n_seeds, fidelity=fidelity)
+        return simulate_robust(study, X, origin, cycle, executor, progress, n_seeds=n_seeds, fidelity=fidelity,
+                               screening=screening)  # fmt: skip
     ep, space = study.plan, study.space
     designs = []
     for x in np.atleast_2d(X):
@@ -85,11 +88,11 @@ def stage_sample(study: Study, executor, n: int | None = None, progress=None) ->
 
 
 def case_fidelities(study: Study) -> dict:
-    """Each load case's fidelity as the status reports it: role, step [ms], simulated time [s], and the
-    training realisations it runs on."""
+    """Each load case's fidelity as the status reports it: role, step [ms], simulated time [s], the
+    training realisations it runs on, and race 'promoted' where a race runs it on promoted designs only."""
     seeds = dict(study.loaded.case_seeds)
     n = study.n_training_realisations
-    return {
+    out = {
         name: {
             "role": "other discipline" if name in study.loaded.own else "safety",
             "step_ms": sc.solver.step * 1e3,
@@ -98,6 +101,9 @@ def case_fidelities(study: Study) -> dict:
         }
         for name, sc in study.cases
     }
+    for name in study.loaded.promoted:  # run on the designs a race promotes past its first rung only
+        out[name]["race"] = "promoted"
+    return out
 
 
 def race(
@@ -109,12 +115,15 @@ def race(
     the best ``keep_fraction`` of the rung before (:func:`promoted`) on the first ``rungs[i]``. The
     rungs before the last run at ``robust.screening_fidelity`` when one is given (a cheaper step that
     ranks the designs as the study's does: benchmarks/bench_fidelity.py), the last on every
-    realisation at the study's fidelity. Returns each design's row id on the most realisations it
+    realisation at the study's fidelity. The first rung leaves out the load cases the config runs on
+    promoted designs only (``race: promoted``: the other disciplines' cases, run from the second rung
+    on). Returns each design's row id on the most realisations it
     received, which designs stand on every one, and the race's record {"rungs", "designs" per rung,
     "fidelity"}."""
     rob = study.robust
     fid = rob.screening_fidelity
-    ids = simulate_designs(study, X, origin, cycle, executor, progress, n_seeds=rungs[0], fidelity=fid)
+    ids = simulate_designs(study, X, origin, cycle, executor, progress, n_seeds=rungs[0], fidelity=fid,
+                           screening=True)  # fmt: skip
     latest = np.array(ids)
     alive = np.arange(len(latest))
     sizes = [len(alive)]
@@ -135,13 +144,14 @@ def race(
 
 def promoted(study: Study, rows: list[dict], fraction: float) -> np.ndarray:
     """Successive halving's rung: of designs aggregated on the first realisations (``rows``), the
-    ⌈fraction · n⌉ that go on to more realisations, best first by (constraints met, non-dominated
-    rank of the five metrics ÷ limits, worst ratio); a failed design goes no further. Sorted indices
-    into ``rows``."""
+    ⌈fraction · n⌉ that go on to more realisations, best first by (no constraint broken, non-dominated
+    rank of the five metrics ÷ limits, worst ratio); a failed design goes no further, and a constraint
+    not measured yet (its case runs on promoted designs only) counts as unbroken. Sorted indices into
+    ``rows``."""
     from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
     Y = metric_array(rows, study.outputs)
-    ok = np.all(np.isfinite(Y), axis=1)
+    ok = np.all(np.isfinite(Y[:, : len(METRIC_KEYS)]), axis=1)
     k = min(int(np.ceil(fraction * len(rows))), int(ok.sum()))
     if k == 0:
         return np.zeros(0, int)
@@ -151,6 +161,6 @@ def promoted(study: Study, rows: list[dict], fraction: float) -> np.ndarray:
     for level, front in enumerate(NonDominatedSorting().do(R)):
         rank[front] = level
     bounded = study.bounded()
-    broken = ~bounded.met(Y[idx]) if len(bounded) else np.zeros(len(idx), bool)
+    broken = bounded.broken(Y[idx]) if len(bounded) else np.zeros(len(idx), bool)
     order = np.lexsort((R.max(axis=1), rank, broken))
     return np.sort(idx[order[:k]])

@@ -299,6 +299,7 @@ class Loaded(BaseModel):
     own: list[str] = []  # load cases of other disciplines (safety: false)
     case_seeds: list[tuple[str, int]] = []  # (case, n): runs on the first n training realisations only
     case_aggregates: list[tuple[str, CaseAggregate]] = []  # (case, its own aggregate over realisations)
+    promoted: list[str] = []  # load cases a race runs on the designs past its first rung only (race: promoted)
     overrides: list[str] = []  # the command line's --set, as given
     sources: dict[str, str] = {}  # included file of each section ('scenario.wind': its path)
 
@@ -322,6 +323,7 @@ class Loaded(BaseModel):
             own=frozenset(self.own),
             case_seeds=tuple(self.case_seeds) if robust else (),
             case_aggregates=tuple(self.case_aggregates) if robust else (),
+            promoted=frozenset(self.promoted) if robust else frozenset(),
         )
 
     @property
