@@ -49,9 +49,9 @@ def decisions(path: Path) -> dict[str, tuple[float, int]]:
     evaluated = float((b["Y"] / LIMITS).max(axis=1).min() - BEST)
     for n in CONFIRMS:
         d = decide(front, LIMITS, dataclasses.replace(b["ls"], decision_confirm=n), prob)
-        Xs = front.X[d["shortlist"]]
+        Xs = front.X[d.shortlist]
         new = int(sum(not np.any(np.all(np.isclose(b["X"], x, rtol=0, atol=1e-12), axis=1)) for x in Xs))
-        out[f"confirm {n}"] = (float(d["score_simulated"][d["pick"]] - BEST), new)
+        out[f"confirm {n}"] = (float(d.score_simulated[d.pick] - BEST), new)
         out[f"confirm {n} + evaluated"] = (min(out[f"confirm {n}"][0], evaluated), new)
     out["best evaluated"] = (evaluated, 0)
     return out

@@ -46,7 +46,7 @@ class Decision:
     @classmethod
     def assemble(
         cls,
-        choice: dict,
+        choice,
         front,
         rows: list[dict],
         data_rows: list[dict],
@@ -60,20 +60,21 @@ class Decision:
         front_path: str | None,
         raw_front_path: str | None,
     ) -> Decision:
-        """From ``choice`` (:func:`optimise.loop.decide`), the ``front`` it chose from, the store rows
-        of the shortlist's simulations (``rows``, in shortlist order) and of the simulations before
-        (``data_rows``, the rows of decide's ``data``). ``as_design(x)`` -> {name: value};
+        """From ``choice`` (:class:`optimise.loop.Choice`, :func:`optimise.loop.decide`'s), the ``front``
+        it chose from, the store rows of the shortlist's simulations (``rows``, in shortlist order) and
+        of the simulations before (``data_rows``, the rows of decide's ``data``). ``as_design(x)`` ->
+        {name: value};
         ``predict(X)`` -> (mean, std) of the final surrogate."""
-        from_front = choice["data_index"] is None
-        row = rows[choice["pick"]] if from_front else data_rows[choice["data_index"]]
+        from_front = choice.data_index is None
+        row = rows[choice.pick] if from_front else data_rows[choice.data_index]
         if from_front and len(metric_names) == front.F.shape[1]:
-            predicted = front.F[choice["index"]]
+            predicted = front.F[choice.index]
         else:  # a design simulated before, or outputs beyond the front's objectives
-            predicted = predict(np.asarray(choice["x"], float)[None, :])[0][0]
-        score = choice["score"]
+            predicted = predict(np.asarray(choice.x, float)[None, :])[0][0]
+        score = choice.score
         return cls(
             cycle=int(cycle),
-            design=as_design(choice["x"]),
+            design=as_design(choice.x),
             predicted=dict(zip(metric_names, np.asarray(predicted, float).tolist(), strict=True)),
             simulated=row["metrics"],
             status=row["status"],
@@ -95,7 +96,7 @@ class Decision:
                     score_simulated=float(ss) if np.isfinite(ss) else None,
                 )
                 for j, r, sp, ss in zip(
-                    choice["shortlist"], rows, choice["score_predicted"], choice["score_simulated"], strict=True
+                    choice.shortlist, rows, choice.score_predicted, choice.score_simulated, strict=True
                 )
             ),
         )

@@ -11,7 +11,7 @@ the sampling executor, or an analytic test problem).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, replace
 from typing import Protocol
 
 import numpy as np
@@ -36,6 +36,42 @@ class Simulated:
 
     Y: np.ndarray
     full: np.ndarray
+
+
+@dataclass(frozen=True)
+class LoopOutcome:
+    """How the loop ended: whether the criterion was met, the last cycle with a front (None: none), and why."""
+
+    converged: bool
+    final_cycle: int | None
+    reason: str
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class Choice:
+    """The design :func:`decide` chose, and what the choice rested on.
+
+    ``index``: its front row (None: a design of ``data`` was chosen, row ``data_index``); ``x`` (d,)
+    the design; ``shortlist`` the front rows simulated, best predicted first, with their outputs
+    ``simulated`` (c, m) (NaN rows failed); ``pick`` the position of the shortlist's best simulated
+    row; ``score_predicted`` / ``score_simulated`` (c,) (NaN where failed or a constraint broken);
+    ``score`` the chosen design's simulated score (NaN if failed); ``ranking`` every simulated
+    candidate meeting the constraints, best score first, as ("shortlist", k, score) or ("data", i,
+    score): the order the decision's verification tries them in."""
+
+    index: int | None
+    data_index: int | None
+    x: np.ndarray
+    shortlist: np.ndarray
+    simulated: np.ndarray
+    pick: int
+    score_predicted: np.ndarray
+    score_simulated: np.ndarray
+    score: float
+    ranking: tuple[tuple[str, int, float], ...] = ()
 
 
 class Evaluator(Protocol):
@@ -188,8 +224,8 @@ def run_loop(
     log: Callable[[str], None] = lambda m: None,
     assess: Callable[..., dict] | None = None,
     constraints: Bounded = Bounded(),
-) -> dict:
-    """Run (or resume) the loop; returns {"converged", "final_cycle", "reason"}.
+) -> LoopOutcome:
+    """Run (or resume) the loop; returns how it ended.
 
     The surrogate and the evaluator work on the outputs: the objectives (as many as ``limits``)
     first, then the metrics ``constraints`` hold to bounds; the accuracy criterion is the paper's,
@@ -230,7 +266,7 @@ def run_loop(
         if not any_ok:
             reason = f"every re-simulation of cycle {c} failed; see the failure reasons in the run store"
             break
-    return {"converged": converged, "final_cycle": final, "reason": reason}
+    return LoopOutcome(converged, final, reason)
 
 
 def _trained(recorder: Recorder, make_surrogate, assess, c: int, X, Y, log):
@@ -350,7 +386,7 @@ def _scores_met(Y, limits, s: LoopSettings, w, reference, constraints: Bounded) 
 
 def decide(
     front: Front, limits: np.ndarray, s: LoopSettings, evaluate, data=None, constraints: Bounded = Bounded()
-) -> dict:
+) -> Choice:
     """Choose the design from ``front`` by the configured preference and simulate it.
 
     The ``s.decision_confirm`` best rows by predicted metrics are simulated (``evaluate(X) -> (c, m)``,
@@ -360,13 +396,6 @@ def decide(
     the best predicted row is kept. With ``s.decision_include_simulated`` the designs already simulated,
     ``data`` = (X (n, d), Y (n, m)), compete on their simulated metrics too and one of them is chosen
     when it scores strictly better than the shortlist's best.
-
-    Returns {"index" (front row, or None when a design of ``data`` was chosen), "data_index" (row of
-    ``data`` or None), "x" (d,), "shortlist" (front rows, best predicted first), "simulated" (c, m),
-    "pick" (position of the shortlist's best simulated row), "score_predicted", "score_simulated" (c,)
-    (NaN where the simulation failed), "score" (the chosen design's simulated score, NaN if failed),
-    "ranking" (every simulated candidate meeting the constraints, best score first: ("shortlist", k,
-    score) or ("data", i, score); the order the decision's verification tries them in)}.
     """
     w = np.asarray(s.decision_weights)
     idx = shortlist(front.F, limits, s.decision_method, w, s.decision_confirm)
@@ -374,34 +403,33 @@ def decide(
     score_sim = _scores_met(Y, limits, s, w, front.F, constraints)
     j = best_finite(score_sim)
     j = 0 if j is None else j
-    out = {
-        "index": int(idx[j]),
-        "data_index": None,
-        "x": front.X[idx[j]],
-        "shortlist": idx,
-        "simulated": Y,
-        "pick": j,
-        "score_predicted": scores(front.F[idx], limits, s.decision_method, w, front.F),
-        "score_simulated": score_sim,
-        "score": float(score_sim[j]),
-    }
+    out = Choice(
+        index=int(idx[j]),
+        data_index=None,
+        x=front.X[idx[j]],
+        shortlist=idx,
+        simulated=Y,
+        pick=j,
+        score_predicted=scores(front.F[idx], limits, s.decision_method, w, front.F),
+        score_simulated=score_sim,
+        score=float(score_sim[j]),
+    )
     ranked = [(float(score_sim[k]), 0, int(k)) for k in range(len(idx)) if np.isfinite(score_sim[k])]
     if s.decision_include_simulated and data is not None and len(data[0]):
         score_data = _scores_met(data[1], limits, s, w, front.F, constraints)
         i = best_finite(score_data)
-        if i is not None and not score_data[i] >= out["score"]:  # strictly better, or the shortlist failed (NaN)
-            out.update(index=None, data_index=i, x=np.asarray(data[0], float)[i], score=float(score_data[i]))
+        if i is not None and not score_data[i] >= out.score:  # strictly better, or the shortlist failed (NaN)
+            out = replace(out, index=None, data_index=i, x=np.asarray(data[0], float)[i], score=float(score_data[i]))
         ranked += [(float(score_data[i]), 1, int(i)) for i in np.flatnonzero(np.isfinite(score_data))]
     ranked.sort()  # by score; a tie goes to the shortlist, as the choice above does
-    out["ranking"] = [("shortlist" if src == 0 else "data", k, score) for score, src, k in ranked]
-    return out
+    return replace(out, ranking=tuple(("shortlist" if src == 0 else "data", k, score) for score, src, k in ranked))
 
 
-def alternative(choice: dict, front: Front, data, entry: tuple[str, int, float]) -> dict:
+def alternative(choice: Choice, front: Front, data, entry: tuple[str, int, float]) -> Choice:
     """``choice`` (:func:`decide`'s) with the design of its ``ranking`` entry chosen instead:
     ("shortlist", k, score) the k-th shortlisted front row, ("data", i, score) the i-th design of ``data``."""
     src, k, score = entry
     if src == "shortlist":
-        j = int(choice["shortlist"][k])
-        return {**choice, "index": j, "data_index": None, "x": front.X[j], "pick": k, "score": score}
-    return {**choice, "index": None, "data_index": k, "x": np.asarray(data[0], float)[k], "score": score}
+        j = int(choice.shortlist[k])
+        return replace(choice, index=j, data_index=None, x=front.X[j], pick=k, score=score)
+    return replace(choice, index=None, data_index=k, x=np.asarray(data[0], float)[k], score=score)

@@ -229,7 +229,7 @@ def test_the_loop_judges_the_objectives_by_the_papers_criterion_and_reports_the_
     out = run_loop(evaluator=evaluator, recorder=rec, make_surrogate=Biased, space=space, limits=np.array([2.0, 2.0]),
                    settings=s, constraints=bound)  # fmt: skip
     c0 = rec.cycles[0]
-    assert out["converged"] and c0["criterion_pct"] == pytest.approx(0.0, abs=1e-9)
+    assert out.converged and c0["criterion_pct"] == pytest.approx(0.0, abs=1e-9)
     assert c0["per_metric_pct"][:2] == pytest.approx([0.0, 0.0], abs=1e-9)
     assert c0["per_metric_pct"][2] == pytest.approx(50.0)
     assert np.all(1.5 * truth(seen[0])[:, 2] <= 1.2 + 1e-9)  # NSGA-III held the model's prediction to the bound

@@ -74,24 +74,24 @@ def test_decision_confirmed_on_simulations_picks_the_best_simulated_design():
         decision_method="min_worst_ratio", decision_weights=(0.5, 0.5),
     )  # fmt: skip
     one = decide(front, limits, LoopSettings(**base), evaluate)
-    assert one["index"] == 0 and list(one["shortlist"]) == [0]
+    assert one.index == 0 and list(one.shortlist) == [0]
     four = decide(front, limits, LoopSettings(**base, decision_confirm=4), evaluate)
-    assert list(four["shortlist"]) == [0, 1, 2, 4]  # best predicted first
-    assert four["index"] == 2  # 0.56 simulated beats 0.58 and 0.70; the failed row 1 is excluded
-    assert np.isnan(four["score_simulated"][1]) and four["score_simulated"][four["pick"]] == pytest.approx(0.56)
+    assert list(four.shortlist) == [0, 1, 2, 4]  # best predicted first
+    assert four.index == 2  # 0.56 simulated beats 0.58 and 0.70; the failed row 1 is excluded
+    assert np.isnan(four.score_simulated[1]) and four.score_simulated[four.pick] == pytest.approx(0.56)
     every_fails = decide(
         front, limits, LoopSettings(**base, decision_confirm=2), lambda X: np.full((len(X), 2), np.nan)
     )
-    assert every_fails["index"] == 0  # nothing simulated: the best prediction is kept (its failure is reported)
+    assert every_fails.index == 0  # nothing simulated: the best prediction is kept (its failure is reported)
     data = (np.array([[50.0, 51.0], [52.0, 53.0], [4.0, 5.0]]), np.array([[0.57, 0.2], [0.55, 0.1], [0.56, 0.3]]))
     ignored = decide(front, limits, LoopSettings(**base, decision_confirm=4), evaluate, data)
-    assert ignored["index"] == 2 and ignored["data_index"] is None  # include_simulated off: data not considered
+    assert ignored.index == 2 and ignored.data_index is None  # include_simulated off: data not considered
     both = LoopSettings(**base, decision_confirm=4, decision_include_simulated=True)
     better = decide(front, limits, both, evaluate, data)
-    assert better["index"] is None and better["data_index"] == 1 and list(better["x"]) == [52.0, 53.0]
-    assert better["score"] == pytest.approx(0.55)
+    assert better.index is None and better.data_index == 1 and list(better.x) == [52.0, 53.0]
+    assert better.score == pytest.approx(0.55)
     tie = decide(front, limits, both, evaluate, (data[0][[0, 2]], data[1][[0, 2]]))  # 0.56 = the shortlist's best
-    assert tie["index"] == 2 and tie["data_index"] is None  # a tie keeps the shortlisted front design
+    assert tie.index == 2 and tie.data_index is None  # a tie keeps the shortlisted front design
 
 
 class MemoryRecorder:
@@ -194,8 +194,8 @@ def test_loop_converges_on_shifted_dtlz2():
     ±15 points from cycle to cycle), so the budget is 25 cycles, not the cycle."""
     prob, rec, evaluator, s, make = _setup(max_cycles=25)
     out = _loop(prob, rec, evaluator, s, make)
-    assert out["converged"], rec.cycles
-    last = rec.cycles[out["final_cycle"]]
+    assert out.converged, rec.cycles
+    last = rec.cycles[out.final_cycle]
     assert last["criterion_pct"] <= 35.0 and last["n_front"] > 0
 
 
@@ -267,7 +267,7 @@ def test_resume_mid_loop_gives_the_same_result():
 def test_loop_stops_when_every_resimulation_fails():
     prob, rec, evaluator, s, make = _setup(max_cycles=4, fail_every=1)
     out = _loop(prob, rec, evaluator, s, make)
-    assert not out["converged"] and "failed" in out["reason"] and list(rec.cycles) == [0]
+    assert not out.converged and "failed" in out.reason and list(rec.cycles) == [0]
 
 
 def test_min_cv_r2_refuses_a_criterion_met_by_a_poor_surrogate():
@@ -283,7 +283,7 @@ def test_min_cv_r2_refuses_a_criterion_met_by_a_poor_surrogate():
             make,
             assess=lambda X, Y, w=None, r=r2_m1: {"r2": {"m0": 0.9, "m1": r}},
         )
-        assert out["converged"] is converged and len(rec.cycles) == n_cycles
+        assert out.converged is converged and len(rec.cycles) == n_cycles
 
 
 def test_trust_region_keeps_the_front_near_the_simulated_designs():
@@ -439,5 +439,5 @@ def test_a_surrogate_that_cannot_be_fitted_stops_the_loop_with_the_reason():
             raise SurrogateFitError("output 'm0': kernel matrix singular")
 
     out = _loop(prob, rec, evaluator, s, lambda: Unfittable())
-    assert not out["converged"] and out["final_cycle"] is None
-    assert "could not be fitted to 60 simulations" in out["reason"] and "singular" in out["reason"]
+    assert not out.converged and out.final_cycle is None
+    assert "could not be fitted to 60 simulations" in out.reason and "singular" in out.reason

@@ -8,7 +8,7 @@ import time
 
 from optimise.decision import Decision
 from optimise.goals import Bounded
-from optimise.loop import LoopSettings, Simulated, alternative, decide, decision_front, run_loop
+from optimise.loop import Choice, LoopSettings, Simulated, alternative, decide, decision_front, run_loop
 from optimise.verified import first_verified
 from pipeline.errors import StageError
 from pipeline.study.histories import simulate_histories
@@ -82,12 +82,12 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
         assess=assess,
         constraints=bounded,
     )
-    final = out["final_cycle"]
+    final = out.final_cycle
     chosen = None if final is None else _choose(study, rec, final, executor, log, s, bounded)
-    study.store.set_meta("loop", {**out, "wall_time_s": time.perf_counter() - t0})
+    study.store.set_meta("loop", {**out.to_dict(), "wall_time_s": time.perf_counter() - t0})
     stage_sensitivity(study)
     simulate_histories(study, chosen.design if chosen else None, log=log)
-    return {**out, "chosen": chosen.to_dict() if chosen else None}
+    return {**out.to_dict(), "chosen": chosen.to_dict() if chosen else None}
 
 
 def _choose(
@@ -112,7 +112,7 @@ def _choose(
     data = training_data(study, full)
     choice = decide(front, study.limits, s, simulate_shortlist, data, bounded)
 
-    def assemble(c: dict) -> Decision:
+    def assemble(c: Choice) -> Decision:
         return Decision.assemble(
             c,
             front,
@@ -131,7 +131,7 @@ def _choose(
     chosen = assemble(choice)
     study.store.set_meta("chosen", chosen.to_dict())
     if study.robust is not None and study.robust.verify_seeds:
-        others = [assemble(alternative(choice, front, data, e)) for e in choice.get("ranking", [])[1:]]
+        others = [assemble(alternative(choice, front, data, e)) for e in choice.ranking[1:]]
         bench = study.space.as_dict(study.space.benchmark())
         log(f"verifying against the benchmark on {len(study.robust.verify_seeds)} unseen realisations")
         chosen = first_verified(
