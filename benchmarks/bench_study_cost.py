@@ -61,9 +61,9 @@ def measure(config: str, run_dir: str) -> dict:
         from optimise.decision import Decision
 
         dec = Decision.from_dict(json.loads(db.execute("SELECT value FROM meta WHERE key = 'chosen'").fetchone()[0]))
-        worst = [max(m[k] / limits[k] for k in METRIC_KEYS) for m in dec.verification["chosen"].values()]
+        worst = [max(m[k] / limits[k] for k in METRIC_KEYS) for m in dec.verification.chosen.values()]
         out.update(
-            verdict=dec.verification["verdict"],
+            verdict=dec.verification.verdict,
             shown=sum(v["verdict"] == "shown" for v in ch["verification"].values()),
             worse=sum(v["verdict"] == "worse" for v in ch["verification"].values()),
             worst_ratio_mean=float(np.mean(worst)),

@@ -9,6 +9,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .verified import Verification
+
 
 @dataclass(frozen=True)
 class Candidate:
@@ -38,7 +40,7 @@ class Decision:
     raw_front_path: str | None  # the cycle's NSGA-III front, before a final polish
     n_polished: int | None  # points the final polish moved (None: not polished)
     shortlist: tuple[Candidate, ...] = ()
-    verification: dict | None = None  # robust studies: the paired comparison on unseen track
+    verification: Verification | None = None  # robust studies: the paired comparison on unseen track
     recommended: bool | None = None  # True: meets every constraint on every unseen seed; False: nothing verified
     # did (this design is then the decision's first, not recommended); None: not verified
     tried: tuple[dict, ...] = ()  # designs verified before this one and dropped: design, verdict, why
@@ -101,7 +103,7 @@ class Decision:
             ),
         )
 
-    def with_verification(self, verification: dict) -> Decision:
+    def with_verification(self, verification: Verification) -> Decision:
         return dataclasses.replace(self, verification=verification)
 
     def to_dict(self) -> dict:
@@ -116,4 +118,5 @@ class Decision:
         kw = {k: v for k, v in d.items() if k in fields}
         kw["shortlist"] = tuple(Candidate(**c) for c in d.get("shortlist") or ())
         kw["tried"] = tuple(d.get("tried") or ())
+        kw["verification"] = Verification.from_dict(d["verification"]) if d.get("verification") else None
         return cls(**kw)

@@ -116,10 +116,13 @@ def _decision(name: str):
                     score_simulated=0.5, front_path=None, raw_front_path=None, n_polished=None)  # fmt: skip
 
 
-def _verification(broken_seeds: dict) -> dict:
+def _verification(broken_seeds: dict):
+    from optimise.verified import Verification
+
     n = 4
-    return {"constraints_held": {"met": n - len(broken_seeds), "n": n, "broken": broken_seeds}, "failed": {},
-            "verdict": "improvement shown in 5 of 5 metrics"}  # fmt: skip
+    return Verification(seeds=(101, 102, 103, 104), paired_seeds=(101, 102, 103, 104), failed={}, metrics={},
+                        constraints={}, constraints_held={"met": n - len(broken_seeds), "n": n, "broken": broken_seeds},
+                        verdict="improvement shown in 5 of 5 metrics", chosen={}, benchmark={})  # fmt: skip
 
 
 def test_the_decision_recommends_the_first_design_verification_confirms():
@@ -149,7 +152,7 @@ def test_when_nothing_verified_passes_nothing_is_recommended_within_the_budget()
 
     out = first_verified([_decision(str(i)) for i in range(1, 6)], verify, 2, log=lambda _: 0)
     assert out.recommended is False and out.design == {"x": 1.0} and asked == [1.0, 2.0]
-    assert len(out.tried) == 2 and out.verification["constraints_held"]["met"] == 3
+    assert len(out.tried) == 2 and out.verification.constraints_held["met"] == 3
 
 
 def test_the_verdict_says_on_how_many_unseen_seeds_every_constraint_held():
@@ -184,3 +187,14 @@ def test_a_benchmark_relative_constraint_is_judged_against_the_benchmark_on_the_
     assert held["met"] == 1 and set(held["broken"]) == {"2", "3"}
     assert held["broken"]["2"] == ["ride.sperling_lateral <= 2.5"]  # 130 <= 1.1 x 120 there
     assert held["broken"]["3"] == ["curve.wear_number_N <= 1.1 * benchmark"]  # 115 > 1.1 x 100
+
+
+def test_a_verified_decision_reads_back_as_it_was_stored():
+    import json
+
+    from optimise.decision import Decision
+    from optimise.verified import first_verified
+
+    out = first_verified([_decision("1"), _decision("2")], lambda d: _verification({}), 2, log=lambda _: 0)
+    back = Decision.from_dict(json.loads(json.dumps(out.to_dict())))
+    assert back == out and back.verification.passes and back.recommended

@@ -31,7 +31,7 @@ def disciplines(r: Context) -> None:
     except StageError as exc:
         doc.warning(f"WARNING: the constraints cannot be resolved yet: {exc}")
         return
-    ver = (chosen.verification or {}).get("constraints") if chosen else None
+    ver = chosen.verification.constraints if chosen and chosen.verification else None
     doc.para(
         "Each constraint holds a metric of one load case to a bound (a standard's limit, or a factor on the "
         "benchmark's own value). NSGA-III met them on the surrogate's predictions (pymoo's constraint handling); "

@@ -101,7 +101,7 @@ def explore(r: Context, front: Front | None, model=None) -> None:
         if ver:
             extra = "<b>verified on unseen track</b> (chosen − benchmark, 95 % CI):<br>" + "<br>".join(
                 f"{figures.UNITS[k]}: {m['mean_diff_pct']:+.1f} % [{m['ci_low_pct']:+.1f}, {m['ci_high_pct']:+.1f}]"
-                for k, m in ver["metrics"].items()
+                for k, m in ver.metrics.items()
                 if m
             )
         xc = sp.vector(chosen.design, check_bounds=False)

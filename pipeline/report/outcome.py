@@ -67,11 +67,11 @@ def _chosen_remarks(r: Context) -> None:
         worse = [f"{figures.UNITS[k]} {100 * (cvec[j] - bvec[j]) / abs(bvec[j]):+.1f} %"
                  for j, k in enumerate(METRIC_KEYS) if cvec[j] > bvec[j]]  # fmt: skip
         ver = chosen.verification
-        if worse and ver and ver.get("paired_seeds"):
+        if worse and ver and ver.paired_seeds:
             doc.para(
                 f"On the training realisations the chosen design is worse than the benchmark in {len(worse)} "
                 f"of {len(METRIC_KEYS)} metrics ({', '.join(worse)}). The verdict on unseen track above "
-                f"decides: it pairs the two designs on {len(ver['paired_seeds'])} realisations neither was "
+                f"decides: it pairs the two designs on {len(ver.paired_seeds)} realisations neither was "
                 "chosen on, with the scatter between realisations in its confidence intervals, where this "
                 "table is one aggregate over the training realisations the choice was made on."
             )

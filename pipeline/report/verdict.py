@@ -22,23 +22,23 @@ def verification(doc, chosen: Decision | None, rob) -> None:
             else "WARNING: robust.verify_seeds is empty, so no improvement is verified on unseen track."
         )
         return
-    n = len(ver["paired_seeds"])
+    n = len(ver.paired_seeds)
     recommendation(doc, chosen)
     text = (
-        f"On {n} track realisations never used for training or choosing (seeds {ver['paired_seeds']}): "
-        f"{ver['verdict']}. Differences are paired (same track for both designs), (chosen − benchmark) / "
+        f"On {n} track realisations never used for training or choosing (seeds {list(ver.paired_seeds)}): "
+        f"{ver.verdict}. Differences are paired (same track for both designs), (chosen − benchmark) / "
         "benchmark, with a 95 % Student-t confidence interval over the seeds; 'shown' means the whole interval "
         "is below zero. The scatter column is the benchmark's own standard deviation over these seeds."
     )
-    worse = any(m and m["verdict"] == "worse" for m in ver["metrics"].values())
-    held = ver.get("constraints_held")
+    worse = any(m and m["verdict"] == "worse" for m in ver.metrics.values())
+    held = ver.constraints_held
     broken = held is not None and held["met"] < held["n"]
     (doc.warning if worse or broken or n < 2 else doc.para)(text)
     rows = []
     for k in METRIC_KEYS:
-        m = ver["metrics"].get(k)
-        b = np.array([ver["benchmark"][s][k] for s in map(str, ver["paired_seeds"])])
-        c = np.array([ver["chosen"][s][k] for s in map(str, ver["paired_seeds"])])
+        m = ver.metrics.get(k)
+        b = np.array([ver.benchmark[s][k] for s in map(str, ver.paired_seeds)])
+        c = np.array([ver.chosen[s][k] for s in map(str, ver.paired_seeds)])
         if m is None or not len(b):
             rows.append([figures.UNITS[k], "—", "—", "—", "—", "—"])
             continue
@@ -59,8 +59,8 @@ def verification(doc, chosen: Decision | None, rob) -> None:
         rows,
         name="verification",
     )  # fmt: skip
-    if ver["failed"]:
-        doc.warning("Verification runs that failed: " + "; ".join(f"{k}: {v}" for k, v in ver["failed"].items()))
+    if ver.failed:
+        doc.warning("Verification runs that failed: " + "; ".join(f"{k}: {v}" for k, v in ver.failed.items()))
 
 
 def recommendation(doc, chosen: Decision) -> None:
@@ -69,8 +69,7 @@ def recommendation(doc, chosen: Decision) -> None:
     if chosen.recommended is None:
         return
     tried = chosen.tried
-    ver = chosen.verification or {}
-    gains = [k for k, m in (ver.get("metrics") or {}).items() if m and m["verdict"] == "shown"]
+    gains = chosen.verification.shown() if chosen.verification else []
     if chosen.recommended and not gains:
         doc.warning(
             "This design meets every constraint on every unseen realisation, but no improvement over the benchmark "
@@ -110,10 +109,10 @@ def other_disciplines(doc, chosen: Decision | None) -> None:
     """What the chosen design does to the disciplines the study did not optimise, on the same unseen
     realisations of the study's own load case (not the disciplines' own cases)."""
     ver = chosen.verification if chosen else None
-    if not ver or not ver["paired_seeds"]:
+    if not ver or not ver.paired_seeds:
         return
-    seeds = list(map(str, ver["paired_seeds"]))
-    keys = [k for k in DISCIPLINES if all(k in ver[n][s] for n in ("chosen", "benchmark") for s in seeds)]
+    seeds = list(map(str, ver.paired_seeds))
+    keys = [k for k in DISCIPLINES if all(k in side[s] for side in (ver.chosen, ver.benchmark) for s in seeds)]
     if not keys:
         return
     from sampling.realisations import paired_difference
@@ -125,12 +124,12 @@ def other_disciplines(doc, chosen: Decision | None) -> None:
         "speed and track), not the disciplines' own cases (stability at 1.1 × the design speed without wind, ride "
         "without wind, curving in a small curve), so they indicate, they do not certify"
         + ("; the disciplines' own cases and their constraints are in 'Disciplines: constraints across the load "
-           "cases' below." if chosen and chosen.verification.get("constraints") else ".")
+           "cases' below." if ver.constraints else ".")
     )  # fmt: skip
     rows = []
     for k in keys:
-        b = np.array([ver["benchmark"][s][k] for s in seeds])
-        c = np.array([ver["chosen"][s][k] for s in seeds])
+        b = np.array([ver.benchmark[s][k] for s in seeds])
+        c = np.array([ver.chosen[s][k] for s in seeds])
         m = paired_difference(c, b)
         label, ref = DISCIPLINES[k]
         diff = f"{m['mean_diff_pct']:+.1f} % [{m['ci_low_pct']:+.1f}, {m['ci_high_pct']:+.1f}]"

@@ -172,4 +172,4 @@ def stage_verify(study: Study, design: dict[str, float], executor) -> dict:
     study.space.check(study.space.vector(design))
     simulate_designs(study, study.space.benchmark()[None, :], "benchmark", None, executor)
     bench = study.space.as_dict(study.space.benchmark())
-    return {"design": design, **verify(study, {"chosen": design, "benchmark": bench}, executor)}
+    return {"design": design, **verify(study, {"chosen": design, "benchmark": bench}, executor).to_dict()}

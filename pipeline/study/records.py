@@ -136,8 +136,8 @@ def _status_chosen(chosen: Decision) -> dict:
     if ver:
         out["verification"] = {
             k: {f: m[f] for f in ("mean_diff_pct", "ci_low_pct", "ci_high_pct", "n", "verdict")}
-            for k, m in ver["metrics"].items()
+            for k, m in ver.metrics.items()
             if m
         }
-        out["verification_verdict"] = ver["verdict"]
+        out["verification_verdict"] = ver.verdict
     return out

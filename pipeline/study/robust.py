@@ -9,11 +9,13 @@ finishes, so a killed study resumes at the realisation it stopped at.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 
 import numpy as np
 
+from optimise.verified import Verification
 from pipeline.study.store import RealisationRuns
 from pipeline.study.study import Study
 from sampling.evaluator import Evaluator
@@ -90,7 +92,7 @@ def simulate_robust(
     return ids
 
 
-def verify(study: Study, designs: dict[str, dict], executor, *, store=None, bounded=None) -> dict:
+def verify(study: Study, designs: dict[str, dict], executor, *, store=None, bounded=None) -> Verification:
     """``designs`` {"chosen": design, "benchmark": design} (design units) on every verification seed
     × load case (unseen track): per metric the paired difference chosen − benchmark [%] with a 95 %
     confidence interval over the seeds both completed, and its verdict; each constraint met on how
@@ -103,11 +105,10 @@ def verify(study: Study, designs: dict[str, dict], executor, *, store=None, boun
     per = dict(zip(names, got.per_seed, strict=True))
     out = paired_verdict(study, per["chosen"], per["benchmark"], spec.verify_seeds,
                          study.bounded() if bounded is None else bounded)  # fmt: skip
-    out["cost"] = got.cost
-    return out
+    return dataclasses.replace(out, cost=got.cost)
 
 
-def paired_verdict(study: Study, chosen: dict, bench: dict, seeds, bounded) -> dict:
+def paired_verdict(study: Study, chosen: dict, bench: dict, seeds, bounded) -> Verification:
     """The verification's figures from each design's per-seed results {seed: SimResult}: paired
     differences of the five metrics, the constraints per seed, the verdict."""
     both = [s for s in seeds if chosen[s].ok and bench[s].ok]
@@ -123,17 +124,17 @@ def paired_verdict(study: Study, chosen: dict, bench: dict, seeds, bounded) -> d
         b = np.array([bench[s].metrics[k] for s in both])
         metrics[k] = paired_difference(c, b) if len(both) else None
     held = seeds_meeting_constraints(study, chosen, seeds, bounded, bench)
-    return {
-        "seeds": list(seeds),
-        "paired_seeds": both,
-        "failed": failed,
-        "metrics": metrics,
-        "constraints": constraint_verification(study, chosen, bench, both, bounded),
-        "constraints_held": held,
-        "verdict": verdict(metrics, held if len(bounded) else None),
-        "chosen": {str(s): chosen[s].metrics for s in both},
-        "benchmark": {str(s): bench[s].metrics for s in both},
-    }
+    return Verification(
+        seeds=tuple(seeds),
+        paired_seeds=tuple(both),
+        failed=failed,
+        metrics=metrics,
+        constraints=constraint_verification(study, chosen, bench, both, bounded),
+        constraints_held=held,
+        verdict=verdict(metrics, held if len(bounded) else None),
+        chosen={str(s): chosen[s].metrics for s in both},
+        benchmark={str(s): bench[s].metrics for s in both},
+    )
 
 
 def seed_bounds(study: Study, bounded, bench: SimResult | None) -> np.ndarray:

@@ -39,7 +39,7 @@ def verify_sets(study: Study, design: dict, assumptions: Assumptions, executor, 
             log(f"assumption set {s.name!r}: {s.sources}")
             if s.nominal:
                 ver = verify(study, {"chosen": design, "benchmark": bench}, executor)
-                cpu = ver["cost"]["cpu_s"]
+                cpu = ver.cost["cpu_s"]
             else:
                 side = side or side_store(study, assumptions)
                 under = Study(loaded=with_set(study.loaded, s), store=study.store, space=study.space)
@@ -47,9 +47,9 @@ def verify_sets(study: Study, design: dict, assumptions: Assumptions, executor, 
                 trained = evaluator(under, executor, layered).evaluate([bench], under.plan, "train")
                 ver = verify(under, {"chosen": design, "benchmark": bench}, executor, store=layered,
                              bounded=under.bounded(trained.judged[0].metrics or {}))  # fmt: skip
-                cpu = ver["cost"]["cpu_s"] + trained.cost["cpu_s"]
+                cpu = ver.cost["cpu_s"] + trained.cost["cpu_s"]
             out.append({"name": s.name, "variants": [v.name for v in s.variants], "sources": s.sources,
-                        "verification": ver, "cpu_s": cpu})  # fmt: skip
+                        "verification": ver.to_dict(), "cpu_s": cpu})  # fmt: skip
     finally:
         if side is not None:
             side.close()
