@@ -28,7 +28,7 @@ from exudyn.itemInterface import ObjectGround, SensorNode
 from .contact.geometry import ContactTable
 from .contact.law import ContactConstants
 from .contact.profiles import load_profile
-from .contact.setup import ContactModel, contact_model
+from .contact.setup import ContactModel, PairSpec, contact_model
 from .errors import ScenarioError
 from .metrics import full_unloading_window
 from .motion import Motion, reference_motion
@@ -143,7 +143,7 @@ def _geometry_key(sc: Scenario) -> tuple[str, str, tuple]:
 def _contact(wheel_path: str, rail_path: str, settings: tuple) -> ContactModel:
     """The contact model of a wheel and rail file, kept for the process's next builds (tabulating
     over the roll takes about a second; the tables are read-only)."""
-    return contact_model(load_profile(wheel_path, "wheel"), load_profile(rail_path, "rail"), **dict(settings))
+    return contact_model(load_profile(wheel_path, "wheel"), load_profile(rail_path, "rail"), PairSpec(**dict(settings)))
 
 
 @lru_cache(maxsize=32)

@@ -31,7 +31,7 @@ from ..errors import InputError
 from ..params import Inclination, Length, Pressure, Strict
 from .law import creep_forces, creepages, wheel_geometry, wheel_kernel
 from .profiles import ProfileError, load_profile
-from .setup import ContactModel, contact_model
+from .setup import ContactModel, PairSpec, contact_model
 
 MAX_YAW = 0.050  # rad: beyond it a wheelset is derailing, not running (and the linear creepages fail)
 
@@ -74,9 +74,7 @@ class ContactSetting(Strict):
             if not path.is_file():
                 raise ProfileError(f"{key}: profile file {path} not found")
         rt = self.wheel_transverse_radius
-        return contact_model(
-            load_profile(paths["wheel_profile"], "wheel"),
-            load_profile(paths["rail_profile"], "rail"),
+        spec = PairSpec(
             track_gauge=self.track_gauge,
             gauge_depth=self.gauge_depth,
             flange_back_spacing=self.flange_back_spacing,
@@ -93,6 +91,9 @@ class ContactSetting(Strict):
             shift_max=0.020,  # a wheel beyond 15 mm is a state of its own here, not a derailed run
             roll_table=True,
             rail_rotation=self.rail_rotation,
+        )
+        return contact_model(
+            load_profile(paths["wheel_profile"], "wheel"), load_profile(paths["rail_profile"], "rail"), spec
         )
 
     @property
