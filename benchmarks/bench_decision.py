@@ -6,7 +6,7 @@ cycle, ensemble of 5, NSGA-III 210 x 100) is run once per seed and stored at 300
 evaluations (the same store; loops stored by it are reused). On each stored front the design is
 chosen by the smallest worst objective/limit ratio (limits 3.0, as in the loop), with the
 ``confirm`` best predicted designs evaluated on the true problem and the best of those chosen
-(optimise.loop.decide, confirm 1 = the paper: choose on prediction). Printed per confirm: the
+(optimise.decision.decide, confirm 1 = the paper: choose on prediction). Printed per confirm: the
 chosen design's true worst ratio minus the best on the true Pareto front, (1 + 1/sqrt(5)) / 3 for
 shifted DTLZ2 (a sphere octant + 1, all objectives equal at the optimum), and the evaluations the
 shortlist costs beyond the loop's. "best evaluated" is the best design among the loop's own
@@ -33,7 +33,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from bench_polish_guards import LIMITS, MARKS, stored_loops  # noqa: E402
 
-from optimise.loop import decide  # noqa: E402
+from optimise.decision import decide  # noqa: E402
 from tests.testproblems import ShiftedProblem  # noqa: E402
 
 CONFIRMS = (1, 2, 3, 5, 10, 20)

@@ -1,15 +1,98 @@
-"""The study's decision as one typed record: which design was chosen, from where, why, and how it
-simulated. Assembled here from :func:`optimise.loop.decide`'s choice and the simulations it used;
-stored as JSON (:meth:`Decision.to_dict`) and rendered as it is by the report."""
+"""The study's decision: the design chosen from the final front by the configured preference and
+confirmed on simulations (:func:`decide`, its :class:`Choice`), and the typed record of it (which
+design, from where, why, how it simulated; :class:`Decision`), assembled from the choice and the
+simulations it used, stored as JSON (:meth:`Decision.to_dict`) and rendered as it is by the report."""
 
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .front import Front
+from .goals import Bounded
+from .preference import best_finite, scores, scores_met, shortlist
 from .verified import Verification
+
+if TYPE_CHECKING:
+    from .loop import LoopSettings
+
+
+@dataclass(frozen=True)
+class Choice:
+    """The design :func:`decide` chose, and what the choice rested on.
+
+    ``index``: its front row (None: a design of ``data`` was chosen, row ``data_index``); ``x`` (d,)
+    the design; ``shortlist`` the front rows simulated, best predicted first, with their outputs
+    ``simulated`` (c, m) (NaN rows failed); ``pick`` the position of the shortlist's best simulated
+    row; ``score_predicted`` / ``score_simulated`` (c,) (NaN where failed or a constraint broken);
+    ``score`` the chosen design's simulated score (NaN if failed); ``ranking`` every simulated
+    candidate meeting the constraints, best score first, as ("shortlist", k, score) or ("data", i,
+    score): the order the decision's verification tries them in."""
+
+    index: int | None
+    data_index: int | None
+    x: np.ndarray
+    shortlist: np.ndarray
+    simulated: np.ndarray
+    pick: int
+    score_predicted: np.ndarray
+    score_simulated: np.ndarray
+    score: float
+    ranking: tuple[tuple[str, int, float], ...] = ()
+
+
+def decide(
+    front: Front, limits: np.ndarray, s: LoopSettings, evaluate, data=None, constraints: Bounded = Bounded()
+) -> Choice:
+    """Choose the design from ``front`` by the configured preference and simulate it.
+
+    The ``s.decision_confirm`` best rows by predicted metrics are simulated (``evaluate(X) -> (c, m)``,
+    the objectives then the constrained outputs, NaN rows where a simulation failed) and the best
+    simulated one meeting ``constraints`` is chosen, scored on the predicted front's scale; with 1
+    (the paper) that is the best predicted row. When every simulation fails (or breaks a constraint)
+    the best predicted row is kept. With ``s.decision_include_simulated`` the designs already simulated,
+    ``data`` = (X (n, d), Y (n, m)), compete on their simulated metrics too and one of them is chosen
+    when it scores strictly better than the shortlist's best.
+    """
+    w = np.asarray(s.decision_weights)
+    idx = shortlist(front.F, limits, s.decision_method, w, s.decision_confirm)
+    Y = np.asarray(evaluate(front.X[idx]), float).reshape(len(idx), -1)
+    score_sim = scores_met(Y, limits, s.decision_method, w, front.F, constraints)
+    j = best_finite(score_sim)
+    j = 0 if j is None else j
+    out = Choice(
+        index=int(idx[j]),
+        data_index=None,
+        x=front.X[idx[j]],
+        shortlist=idx,
+        simulated=Y,
+        pick=j,
+        score_predicted=scores(front.F[idx], limits, s.decision_method, w, front.F),
+        score_simulated=score_sim,
+        score=float(score_sim[j]),
+    )
+    ranked = [(float(score_sim[k]), 0, int(k)) for k in range(len(idx)) if np.isfinite(score_sim[k])]
+    if s.decision_include_simulated and data is not None and len(data[0]):
+        score_data = scores_met(data[1], limits, s.decision_method, w, front.F, constraints)
+        i = best_finite(score_data)
+        if i is not None and not score_data[i] >= out.score:  # strictly better, or the shortlist failed (NaN)
+            out = replace(out, index=None, data_index=i, x=np.asarray(data[0], float)[i], score=float(score_data[i]))
+        ranked += [(float(score_data[i]), 1, int(i)) for i in np.flatnonzero(np.isfinite(score_data))]
+    ranked.sort()  # by score; a tie goes to the shortlist, as the choice above does
+    return replace(out, ranking=tuple(("shortlist" if src == 0 else "data", k, score) for score, src, k in ranked))
+
+
+def alternative(choice: Choice, front: Front, data, entry: tuple[str, int, float]) -> Choice:
+    """``choice`` (:func:`decide`'s) with the design of its ``ranking`` entry chosen instead:
+    ("shortlist", k, score) the k-th shortlisted front row, ("data", i, score) the i-th design of ``data``."""
+    src, k, score = entry
+    if src == "shortlist":
+        j = int(choice.shortlist[k])
+        return replace(choice, index=j, data_index=None, x=front.X[j], pick=k, score=score)
+    return replace(choice, index=None, data_index=k, x=np.asarray(data[0], float)[k], score=score)
 
 
 @dataclass(frozen=True)
@@ -62,7 +145,7 @@ class Decision:
         front_path: str | None,
         raw_front_path: str | None,
     ) -> Decision:
-        """From ``choice`` (:class:`optimise.loop.Choice`, :func:`optimise.loop.decide`'s), the ``front``
+        """From ``choice`` (:class:`Choice`, :func:`decide`'s), the ``front``
         it chose from, the store rows of the shortlist's simulations (``rows``, in shortlist order) and
         of the simulations before (``data_rows``, the rows of decide's ``data``). ``as_design(x)`` ->
         {name: value};
@@ -102,9 +185,6 @@ class Decision:
                 )
             ),
         )
-
-    def with_verification(self, verification: Verification) -> Decision:
-        return dataclasses.replace(self, verification=verification)
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)

@@ -11,7 +11,7 @@ the sampling executor, or an analytic test problem).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass
 from typing import Protocol
 
 import numpy as np
@@ -24,7 +24,7 @@ from .goals import Bounded
 from .infill import candidates, select
 from .nsga import run_nsga3
 from .polish import polish_front
-from .preference import best_finite, hypervolume, scores, shortlist
+from .preference import hypervolume
 from .problem import SurrogateProblem
 
 
@@ -48,30 +48,6 @@ class LoopOutcome:
 
     def to_dict(self) -> dict:
         return asdict(self)
-
-
-@dataclass(frozen=True)
-class Choice:
-    """The design :func:`decide` chose, and what the choice rested on.
-
-    ``index``: its front row (None: a design of ``data`` was chosen, row ``data_index``); ``x`` (d,)
-    the design; ``shortlist`` the front rows simulated, best predicted first, with their outputs
-    ``simulated`` (c, m) (NaN rows failed); ``pick`` the position of the shortlist's best simulated
-    row; ``score_predicted`` / ``score_simulated`` (c,) (NaN where failed or a constraint broken);
-    ``score`` the chosen design's simulated score (NaN if failed); ``ranking`` every simulated
-    candidate meeting the constraints, best score first, as ("shortlist", k, score) or ("data", i,
-    score): the order the decision's verification tries them in."""
-
-    index: int | None
-    data_index: int | None
-    x: np.ndarray
-    shortlist: np.ndarray
-    simulated: np.ndarray
-    pick: int
-    score_predicted: np.ndarray
-    score_simulated: np.ndarray
-    score: float
-    ranking: tuple[tuple[str, int, float], ...] = ()
 
 
 class Evaluator(Protocol):
@@ -375,61 +351,3 @@ def decision_front(
         return front
     problem = surrogate_problem(model, space, limits, s, X_train, Y_train, constraints)
     return polished(model, front, problem, X_train, len(limits))
-
-
-def _scores_met(Y, limits, s: LoopSettings, w, reference, constraints: Bounded) -> np.ndarray:
-    """Scores of simulated outputs Y (n, m) on their objectives; NaN where a constraint is broken."""
-    Y = np.atleast_2d(np.asarray(Y, float))
-    out = scores(Y[:, : len(limits)], limits, s.decision_method, w, reference)
-    return out if not len(constraints) else np.where(constraints.met(Y), out, np.nan)
-
-
-def decide(
-    front: Front, limits: np.ndarray, s: LoopSettings, evaluate, data=None, constraints: Bounded = Bounded()
-) -> Choice:
-    """Choose the design from ``front`` by the configured preference and simulate it.
-
-    The ``s.decision_confirm`` best rows by predicted metrics are simulated (``evaluate(X) -> (c, m)``,
-    the objectives then the constrained outputs, NaN rows where a simulation failed) and the best
-    simulated one meeting ``constraints`` is chosen, scored on the predicted front's scale; with 1
-    (the paper) that is the best predicted row. When every simulation fails (or breaks a constraint)
-    the best predicted row is kept. With ``s.decision_include_simulated`` the designs already simulated,
-    ``data`` = (X (n, d), Y (n, m)), compete on their simulated metrics too and one of them is chosen
-    when it scores strictly better than the shortlist's best.
-    """
-    w = np.asarray(s.decision_weights)
-    idx = shortlist(front.F, limits, s.decision_method, w, s.decision_confirm)
-    Y = np.asarray(evaluate(front.X[idx]), float).reshape(len(idx), -1)
-    score_sim = _scores_met(Y, limits, s, w, front.F, constraints)
-    j = best_finite(score_sim)
-    j = 0 if j is None else j
-    out = Choice(
-        index=int(idx[j]),
-        data_index=None,
-        x=front.X[idx[j]],
-        shortlist=idx,
-        simulated=Y,
-        pick=j,
-        score_predicted=scores(front.F[idx], limits, s.decision_method, w, front.F),
-        score_simulated=score_sim,
-        score=float(score_sim[j]),
-    )
-    ranked = [(float(score_sim[k]), 0, int(k)) for k in range(len(idx)) if np.isfinite(score_sim[k])]
-    if s.decision_include_simulated and data is not None and len(data[0]):
-        score_data = _scores_met(data[1], limits, s, w, front.F, constraints)
-        i = best_finite(score_data)
-        if i is not None and not score_data[i] >= out.score:  # strictly better, or the shortlist failed (NaN)
-            out = replace(out, index=None, data_index=i, x=np.asarray(data[0], float)[i], score=float(score_data[i]))
-        ranked += [(float(score_data[i]), 1, int(i)) for i in np.flatnonzero(np.isfinite(score_data))]
-    ranked.sort()  # by score; a tie goes to the shortlist, as the choice above does
-    return replace(out, ranking=tuple(("shortlist" if src == 0 else "data", k, score) for score, src, k in ranked))
-
-
-def alternative(choice: Choice, front: Front, data, entry: tuple[str, int, float]) -> Choice:
-    """``choice`` (:func:`decide`'s) with the design of its ``ranking`` entry chosen instead:
-    ("shortlist", k, score) the k-th shortlisted front row, ("data", i, score) the i-th design of ``data``."""
-    src, k, score = entry
-    if src == "shortlist":
-        j = int(choice.shortlist[k])
-        return replace(choice, index=j, data_index=None, x=front.X[j], pick=k, score=score)
-    return replace(choice, index=None, data_index=k, x=np.asarray(data[0], float)[k], score=score)

@@ -61,3 +61,11 @@ def hypervolume(F: np.ndarray, limits: np.ndarray) -> float:
     if len(R) == 0:
         return 0.0
     return float(HV(ref_point=np.ones(R.shape[1]))(R))
+
+
+def scores_met(Y, limits, method: str, weights, reference, constraints) -> np.ndarray:
+    """Scores of simulated outputs Y (n, m) on their objectives (the first ``len(limits)`` columns),
+    NaN where one of ``constraints`` (optimise.goals.Bounded) is broken or not measured."""
+    Y = np.atleast_2d(np.asarray(Y, float))
+    out = scores(Y[:, : len(limits)], limits, method, weights, reference)
+    return out if not len(constraints) else np.where(constraints.met(Y), out, np.nan)

@@ -1,6 +1,6 @@
 """The decision that recommends only what verification confirms.
 
-The decision ranks its simulated candidates (optimise.loop.decide's ``ranking``); verification
+The decision ranks its simulated candidates (optimise.decision.decide's ``ranking``); verification
 judges a design against the benchmark on realisations no design was chosen on. The first design in
 that order to meet every constraint on every unseen realisation is recommended; the ones before it
 are kept with the reason they were dropped; when none within the budget does, nothing is
@@ -98,7 +98,7 @@ def first_verified(
         seen.add(key)
         log(f"verifying design {len(tried) + 1} (of at most {budget}) against the benchmark")
         ver = verify(cand.design)
-        cand = cand.with_verification(ver)
+        cand = dataclasses.replace(cand, verification=ver)
         log(f"verification: {ver.verdict}")
         if ver.passes:
             return dataclasses.replace(cand, recommended=True, tried=tuple(tried))

@@ -61,7 +61,7 @@ def test_decision_scores_choose_as_pymoo_does():
 def test_decision_confirmed_on_simulations_picks_the_best_simulated_design():
     """The shortlist is the best predicted rows; the choice is the best simulated one, failed
     simulations excluded; with confirm 1 it is the best predicted row (the paper)."""
-    from optimise.loop import decide
+    from optimise.decision import decide
 
     limits = np.ones(2)
     F = np.array([[0.50, 0.50], [0.52, 0.40], [0.45, 0.55], [0.9, 0.1], [0.6, 0.6]])  # worst ratios .5 .52 .55 .9 .6

@@ -6,9 +6,9 @@ from __future__ import annotations
 import dataclasses
 import time
 
-from optimise.decision import Decision
+from optimise.decision import Choice, Decision, alternative, decide
 from optimise.goals import Bounded
-from optimise.loop import Choice, LoopSettings, Simulated, alternative, decide, decision_front, run_loop
+from optimise.loop import LoopSettings, Simulated, decision_front, run_loop
 from optimise.verified import first_verified
 from pipeline.errors import StageError
 from pipeline.study.histories import simulate_histories
@@ -44,10 +44,11 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
         raise StageError(f"only {len(X)} successful simulations in the store; run 'crosswind sample' first")
 
     rungs = study.robust.infill_rungs if study.robust is not None else None
+    bounded = study.bounded()
 
     def evaluator(Xk, *, origin, cycle):
         if origin == "infill" and rungs:  # raced: the criterion sees the designs on every realisation
-            ids, full, _ = race(study, Xk, origin, cycle, executor, rungs)
+            ids, full, _ = race(study, Xk, origin, cycle, executor, rungs, bounded)
         else:
             ids, full = simulate_designs(study, Xk, origin, cycle, executor), None
         if origin == "infill":  # which simulation answers which front row: the report's parity plot
@@ -56,7 +57,6 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
         return Y if full is None else Simulated(Y, full)
 
     s = loop_settings(study)
-    bounded = study.bounded()
     if len(bounded):
         log(
             "constraints: "
@@ -98,7 +98,8 @@ def _choose(
     on unseen track (robust studies)."""
     final_rec = rec.get_cycle(final) or {}
     done = successful_rows(study)  # every simulation the loop has made, in order
-    front, front_path = _final_front(study, rec, final, final_rec, done, s, bounded, log)
+    model = rec.load_surrogate(final)  # the final cycle's surrogate: the polish and the predictions
+    front, front_path = _final_front(study, model, rec, final, final_rec, done, s, bounded, log)
     if front is None or not len(front):
         return None
     origin = "chosen" if s.decision_confirm == 1 else "candidate"
@@ -120,7 +121,7 @@ def _choose(
             full,
             metric_names=study.outputs,
             as_design=study.space.as_dict,
-            predict=lambda X: rec.load_surrogate(final).predict(X),
+            predict=model.predict,
             cycle=final,
             method=s.decision_method,
             confirm=s.decision_confirm,
@@ -136,7 +137,7 @@ def _choose(
         log(f"verifying against the benchmark on {len(study.robust.verify_seeds)} unseen realisations")
         chosen = first_verified(
             [chosen, *others],
-            lambda design: verify(study, {"chosen": design, "benchmark": bench}, executor),
+            lambda design: verify(study, {"chosen": design, "benchmark": bench}, executor, bounded=bounded),
             study.exp.optimiser.decision.verify_budget,
             log,
         )
@@ -144,9 +145,10 @@ def _choose(
     return chosen
 
 
-def _final_front(study: Study, rec: StoreRecorder, final: int, final_rec: dict, done: list, s: LoopSettings,
+def _final_front(study: Study, model, rec: StoreRecorder, final: int, final_rec: dict, done: list, s: LoopSettings,
                  bounded: Bounded, log):  # fmt: skip
-    """The final cycle's front and its file, polished first with ``optimiser.polish: final``."""
+    """The final cycle's front and its file, polished on the final surrogate ``model`` first with
+    ``optimiser.polish: final``."""
     front = rec.load_front(final)
     front_path = final_rec.get("front_path")
     if front is not None and len(front) and s.polish == "final":
@@ -154,7 +156,7 @@ def _final_front(study: Study, rec: StoreRecorder, final: int, final_rec: dict, 
         # was trained on, as NSGA-III did in that cycle, not the cycle's own re-simulations
         X, Y = training_data(study, done)
         n_train = final_rec.get("n_train") or len(X)
-        front = decision_front(rec.load_surrogate(final), front, study.space, study.limits, s,
+        front = decision_front(model, front, study.space, study.limits, s,
                                X[:n_train], Y[:n_train], bounded)  # fmt: skip
         log(f"polished the final front: {front.n_polished} of {len(front)} points moved")
         polished_path = study.store.subdir("fronts") / f"front_cycle{final:03d}_polished.npz"
@@ -172,4 +174,5 @@ def stage_verify(study: Study, design: dict[str, float], executor) -> dict:
     study.space.check(study.space.vector(design))
     simulate_designs(study, study.space.benchmark()[None, :], "benchmark", None, executor)
     bench = study.space.as_dict(study.space.benchmark())
-    return {"design": design, **verify(study, {"chosen": design, "benchmark": bench}, executor).to_dict()}
+    ver = verify(study, {"chosen": design, "benchmark": bench}, executor, bounded=study.bounded())
+    return {"design": design, **ver.to_dict()}

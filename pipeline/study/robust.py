@@ -92,19 +92,18 @@ def simulate_robust(
     return ids
 
 
-def verify(study: Study, designs: dict[str, dict], executor, *, store=None, bounded=None) -> Verification:
+def verify(study: Study, designs: dict[str, dict], executor, *, bounded, store=None) -> Verification:
     """``designs`` {"chosen": design, "benchmark": design} (design units) on every verification seed
     × load case (unseen track): per metric the paired difference chosen − benchmark [%] with a 95 %
     confidence interval over the seeds both completed, and its verdict; each constraint met on how
     many seeds. ``store``: the Evaluator's results store (default the study's run store);
-    ``bounded``: the constraints resolved (default the study's)."""
+    ``bounded``: the constraints resolved (the study's, or under an assumption set its own)."""
     spec = study.robust
     ep = study.plan.on_seeds(spec.verify_seeds)
     names = list(designs)
     got = evaluator(study, executor, store).evaluate([designs[n] for n in names], ep, "verify")
     per = dict(zip(names, got.per_seed, strict=True))
-    out = paired_verdict(study, per["chosen"], per["benchmark"], spec.verify_seeds,
-                         study.bounded() if bounded is None else bounded)  # fmt: skip
+    out = paired_verdict(study, per["chosen"], per["benchmark"], spec.verify_seeds, bounded)
     return dataclasses.replace(out, cost=got.cost)
 
 

@@ -8,6 +8,7 @@ import time
 
 import numpy as np
 
+from optimise.goals import Bounded
 from pipeline.study.records import metric_array
 from pipeline.study.robust import simulate_robust
 from pipeline.study.study import Study
@@ -69,10 +70,10 @@ def stage_sample(study: Study, executor, n: int | None = None, progress=None) ->
     study.store.set_meta("lhs_quality", q)
     study.store.set_meta("cases", case_fidelities(study))
     simulate_designs(study, study.space.benchmark()[None, :], "benchmark", None, executor)
-    study.bounded()  # the constraints need the benchmark's metrics: refused here, before the sample's work
+    bounded = study.bounded()  # the constraints need the benchmark's metrics: refused here, before the sample's work
     rungs = study.robust.sample_rungs if study.robust is not None else None
     if rungs:
-        ids, _, record = race(study, X, "lhs", None, executor, rungs, progress=progress)
+        ids, _, record = race(study, X, "lhs", None, executor, rungs, bounded, progress=progress)
         study.store.set_meta("halving", record)
     else:
         ids = simulate_designs(study, X, "lhs", None, executor, progress=progress)
@@ -107,12 +108,20 @@ def case_fidelities(study: Study) -> dict:
 
 
 def race(
-    study: Study, X: np.ndarray, origin: str, cycle: int | None, executor, rungs: tuple[int, ...], progress=None
+    study: Study,
+    X: np.ndarray,
+    origin: str,
+    cycle: int | None,
+    executor,
+    rungs: tuple[int, ...],
+    bounded: Bounded,
+    progress=None,
 ) -> tuple[list[int], np.ndarray, dict]:
     """Successive halving over the training realisations (Jamieson & Talwalkar, "Non-stochastic best
     arm identification and hyperparameter optimization", AISTATS 2016), the realisations as the
     resource: every design X (k, d) on the first ``rungs[0]`` realisations, then at each further rung
-    the best ``keep_fraction`` of the rung before (:func:`promoted`) on the first ``rungs[i]``. The
+    the best ``keep_fraction`` of the rung before (:func:`promoted`, the constraints ``bounded``
+    resolved) on the first ``rungs[i]``. The
     rungs before the last run at ``robust.screening_fidelity`` when one is given (a cheaper step that
     ranks the designs as the study's does: benchmarks/bench_fidelity.py), the last on every
     realisation at the study's fidelity. The first rung leaves out the load cases the config runs on
@@ -128,7 +137,7 @@ def race(
     alive = np.arange(len(latest))
     sizes = [len(alive)]
     for i, n in enumerate(rungs[1:], start=1):
-        alive = alive[promoted(study, study.store.by_ids(latest[alive].tolist()), rob.keep_fraction)]
+        alive = alive[promoted(study, study.store.by_ids(latest[alive].tolist()), rob.keep_fraction, bounded)]
         sizes.append(len(alive))
         if not len(alive):
             break
@@ -142,7 +151,7 @@ def race(
     return latest.tolist(), full, record
 
 
-def promoted(study: Study, rows: list[dict], fraction: float) -> np.ndarray:
+def promoted(study: Study, rows: list[dict], fraction: float, bounded: Bounded) -> np.ndarray:
     """Successive halving's rung: of designs aggregated on the first realisations (``rows``), the
     ⌈fraction · n⌉ that go on to more realisations, best first by (no constraint broken, non-dominated
     rank of the five metrics ÷ limits, worst ratio); a failed design goes no further, and a constraint
@@ -160,7 +169,6 @@ def promoted(study: Study, rows: list[dict], fraction: float) -> np.ndarray:
     rank = np.empty(len(idx), int)
     for level, front in enumerate(NonDominatedSorting().do(R)):
         rank[front] = level
-    bounded = study.bounded()
     broken = bounded.broken(Y[idx]) if len(bounded) else np.zeros(len(idx), bool)
     order = np.lexsort((R.max(axis=1), rank, broken))
     return np.sort(idx[order[:k]])

@@ -38,7 +38,7 @@ def verify_sets(study: Study, design: dict, assumptions: Assumptions, executor, 
         for s in assumptions.sets:
             log(f"assumption set {s.name!r}: {s.sources}")
             if s.nominal:
-                ver = verify(study, {"chosen": design, "benchmark": bench}, executor)
+                ver = verify(study, {"chosen": design, "benchmark": bench}, executor, bounded=study.bounded())
                 cpu = ver.cost["cpu_s"]
             else:
                 side = side or side_store(study, assumptions)
