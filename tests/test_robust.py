@@ -300,7 +300,10 @@ def test_the_report_sets_the_other_disciplines_beside_the_verdict(tmp_path):
     chosen = {
         str(s): {"stability_sum_y_rms_ratio": 0.10 + 0.01 * i, "sperling_lateral": 2.6} for i, s in enumerate(seeds)
     }
-    ver = {"paired_seeds": seeds, "benchmark": bench, "chosen": chosen}
+    from optimise.verified import Verification
+
+    ver = Verification(seeds=tuple(seeds), paired_seeds=tuple(seeds), failed={}, metrics={}, constraints={},
+                       constraints_held=None, verdict="", chosen=chosen, benchmark=bench)  # fmt: skip
     doc = Doc(tmp_path)
     other_disciplines(doc, SimpleNamespace(verification=ver))
     md = "".join(doc.md)
