@@ -7,12 +7,20 @@ from __future__ import annotations
 
 import sys
 
-from pipeline.cli import speed, study  # noqa: F401  (registers their commands)
-from pipeline.cli.analytic import analytic_app
-from pipeline.cli.common import app, err
-from pipeline.cli.contact import HELP as CONTACT_HELP
-from pipeline.cli.contact import conicity_command, contact_command
-from pipeline.errors import is_domain_error
+from pipeline import import_names
+
+try:  # before the other stages are imported: a shadowed name is named, not met as a stray ImportError
+    import_names.check()
+except import_names.ImportNameClash as exc:
+    sys.stderr.write(f"error: {exc}\n")
+    sys.exit(2)
+
+from pipeline.cli import speed, study  # noqa: E402, F401  (registers their commands)
+from pipeline.cli.analytic import analytic_app  # noqa: E402
+from pipeline.cli.common import app, err  # noqa: E402
+from pipeline.cli.contact import HELP as CONTACT_HELP  # noqa: E402
+from pipeline.cli.contact import conicity_command, contact_command  # noqa: E402
+from pipeline.errors import is_domain_error  # noqa: E402
 
 app.add_typer(analytic_app, name="analytic")
 app.command("contact", help=CONTACT_HELP)(contact_command)
