@@ -126,8 +126,3 @@ def reference_motion(sc) -> Motion:
         return Motion(float(sc.speed))
     a = float(tread_forces(sc).sum()) / effective_mass(sc)
     return Motion(float(sc.speed), a, float(sc.drive.start_time), float(sc.drive.ramp_time))
-
-
-def theoretical_acceleration(sc) -> float:
-    """Net tread force over the train's mass [m/s²], as Jia et al. state it (no rotary inertia)."""
-    return float(tread_forces(sc).sum()) / _over_cars(sc, car_mass)

@@ -34,12 +34,6 @@ def sperling_weighting(f: np.ndarray, direction: str) -> np.ndarray:
     return np.where(f < knee, low * f**2, np.where(f <= top, high / np.maximum(f, 1e-12) ** 2, 1.0))
 
 
-def sperling_sine(amplitude: float, frequency: float, direction: str) -> float:
-    """W of one harmonic acceleration of ``amplitude`` [m/s²] at ``frequency`` [Hz] (the formula)."""
-    a = amplitude / G
-    return float(7.08 * (a**3 * sperling_weighting(frequency, direction) / frequency) ** 0.1)
-
-
 def sperling_index(a: np.ndarray, rate: float, direction: str, *, window_s: float = 5.0) -> float:
     """W of an acceleration history ``a`` [m/s²] (n,) sampled at ``rate`` [Hz]: the largest over
     ``window_s`` windows (a shorter record is one window) of the combined spectral lines' index."""

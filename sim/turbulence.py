@@ -110,26 +110,6 @@ class GustSeries:
         return float(self.u[k] * (1.0 - w) + self.u[k + 1] * w)
 
 
-def realise_gust(
-    sigma: float,
-    length: float,
-    mean: float,
-    train_speed: float,
-    duration: float,
-    seed: int,
-    rate: float = 50.0,
-    spectrum: str = "von_karman",
-    admittance_length: float | None = None,
-) -> GustSeries:
-    """A seeded realisation over ``duration`` [s] sampled at ``rate`` [Hz] of the moving-point gust
-    (zero mean, the spectrum :func:`moving_point_psd` up to rate/2, times :func:`vickery_admittance`
-    of ``admittance_length`` [m] when given)."""
-    return realise_gusts(
-        sigma, length, mean, train_speed, duration, seed, (0.0,), rate=rate, spectrum=spectrum,
-        admittance_length=admittance_length,
-    )[0]  # fmt: skip
-
-
 def vickery_admittance(n: np.ndarray, size: float, speed: float) -> np.ndarray:
     """Vickery's (1965) aerodynamic admittance χ²(n) [-] of a body of size ℓ = √A ``size`` [m] in
     eddies passing at ``speed`` [m/s]: 1 / (1 + (2nℓ/W)^(4/3))²."""

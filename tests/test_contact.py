@@ -7,10 +7,11 @@ import pytest
 
 from sim.contact.geometry import tabulate
 from sim.contact.hertz import hertz_contact, kalker_coefficients
-from sim.contact.law import ContactConstants, wheel_force
+from sim.contact.law import ContactConstants
 from sim.contact.profiles import load_profile
 
 from .conftest import CONFIGS
+from .reference import wheel_force
 
 
 @pytest.fixture(scope="module")

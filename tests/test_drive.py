@@ -6,11 +6,12 @@ import pytest
 
 from pipeline.errors import ConfigError
 from pipeline.study.config import load
-from sim.motion import car_mass, effective_mass, reference_motion, theoretical_acceleration
+from sim.motion import car_mass, effective_mass, reference_motion
 from sim.parts.couplings import coupler_force
 from sim.simulate import simulate
 
 from .conftest import CONFIGS, scenario
+from .reference import theoretical_acceleration
 
 SMOOTH = ("scenario.track=tracks/straight_smooth.yaml", "scenario.wind.scale=0")
 TRACTION = "scenario.drive={mode: traction, force: 5.75 kN}"

@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
-from sim.ride import floor_accelerations, sperling_index, sperling_sine, sperling_weighting
+from sim.ride import floor_accelerations, sperling_index, sperling_weighting
 
 from .conftest import scenario
+from .reference import sperling_sine
 
 
 @pytest.mark.parametrize("direction", ["lateral", "vertical"])

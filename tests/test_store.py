@@ -66,15 +66,15 @@ def test_a_changed_default_cannot_reuse_stale_results():
     MODEL_VERSION bump would silently reuse results simulated under the old default. The recorded
     defaults (tests/model_defaults.json) must match the schema's, or MODEL_VERSION must differ from
     the recorded one. Refresh the file after bumping (or after adding a field whose default keeps
-    the old behaviour): python -c "import json; from sim.params import schema_defaults;
+    the old behaviour): python -c "import json; from tests.reference import schema_defaults;
     from sim.simulate import MODEL_VERSION; json.dump({'model_version': MODEL_VERSION, 'defaults':
     schema_defaults()}, open('tests/model_defaults.json', 'w'), indent=1, sort_keys=True)" """
     import json
 
-    from sim.params import schema_defaults
     from sim.simulate import MODEL_VERSION
 
     from .conftest import ROOT
+    from .reference import schema_defaults
 
     recorded = json.loads((ROOT / "tests" / "model_defaults.json").read_text())
     now = schema_defaults()

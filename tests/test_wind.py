@@ -199,7 +199,9 @@ def test_realised_gusts_have_the_target_mean_variance_and_spectrum_over_many_see
     from scipy.integrate import quad
     from scipy.signal import welch
 
-    from sim.turbulence import moving_point_psd, realise_gust
+    from sim.turbulence import moving_point_psd
+
+    from .reference import realise_gust
 
     sigma, length, mean, v = 3.0, 40.0, 15.0, 97.2
     gusts = [realise_gust(sigma, length, mean, v, 160.0, seed) for seed in range(40)]
@@ -225,8 +227,10 @@ def test_the_admittance_filters_each_gust_line_by_vickerys_formula_and_keeps_its
     wind carries it to the gusts."""
     from scipy.integrate import quad
 
-    from sim.turbulence import moving_point_psd, realise_gust, vickery_admittance
+    from sim.turbulence import moving_point_psd, vickery_admittance
     from sim.wind import turbulent_gusts
+
+    from .reference import realise_gust
 
     sigma, length, mean, v, ell = 3.0, 40.0, 15.0, 97.2, 9.5
     w = float(np.hypot(mean, v))

@@ -334,15 +334,3 @@ def wheel_forces_series(q, v, spind, speed, now, rate, curv, c, drop, roll0, inv
                 X[2 * i + si, t] = fx
                 T[2 * i + si, t] = abs(fx * xi_x) + abs(f_eta * xi_y)
     return P, Q, X, T
-
-
-def wheel_force(sigma: float, k: ContactConstants, kin: dict, geo: dict, rail: dict) -> dict:
-    """The kernel on named values (floats): kin xd, z, roll, yaw, yd, zd, rolld, yawd and optional
-    spind; geo rise, sin_delta, cos_delta, dr, e; rail z, zd, yd and optional kappa. Returns Fx … Mz, N,
-    F_eta and the creepages xi_x, xi_y."""
-    out = wheel_kernel(
-        float(sigma), k.vector(), kin["z"], kin["roll"], kin["yaw"], kin["xd"], kin["yd"], kin["zd"], kin["rolld"],
-        kin["yawd"], kin.get("spind", 0.0), geo["rise"], geo["sin_delta"], geo["cos_delta"], geo["dr"], geo["e"],
-        rail["z"], rail["zd"], rail["yd"], rail.get("kappa", 0.0),
-    )  # fmt: skip
-    return dict(zip(("Fx", "Fy", "Fz", "Mx", "My", "Mz", "N", "F_eta", "xi_x", "xi_y"), out, strict=True))

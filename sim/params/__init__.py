@@ -26,7 +26,7 @@ from .quantities import (
     Time,
     _q,
 )
-from .scenario import MIN_DRIVE_SPEED, Drive, RunDown, Scenario, schema_defaults
+from .scenario import MIN_DRIVE_SPEED, Drive, RunDown, Scenario
 from .solver import Postprocess, Solver
 from .track import (
     ConicityClaim,
@@ -102,5 +102,4 @@ __all__ = [
     "apply_design",
     "apply_scenario_design",
     "check_constraints",
-    "schema_defaults",
 ]

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, Field, model_validator
+from pydantic import Field, model_validator
 
 from ..motion import reference_motion
 from ..units import kmh
@@ -157,34 +157,3 @@ class Scenario(Strict):
         if self.train is None:
             return [("car", self.wind)]
         return [(c.name, c.wind or self.wind) for c in self.train.cars]
-
-
-def schema_defaults(root: type[BaseModel] = Scenario) -> dict[str, object]:
-    """Every default of the scenario schema, ``{"Model.field": default}`` (JSON-able): model
-    hashes cover non-default values only, so a changed default must bump MODEL_VERSION
-    (tests/test_store.py compares this with tests/model_defaults.json)."""
-    import json
-    import typing
-
-    out: dict[str, object] = {}
-    seen: set[type] = set()
-
-    def walk(model: type[BaseModel]) -> None:
-        if model in seen:
-            return
-        seen.add(model)
-        for name, f in model.model_fields.items():
-            if not f.is_required() and not f.exclude:
-                d = f.get_default(call_default_factory=True)
-                out[f"{model.__name__}.{name}"] = json.loads(
-                    json.dumps(d.model_dump() if isinstance(d, BaseModel) else d, default=str)
-                )
-            stack = [f.annotation]
-            while stack:
-                a = stack.pop()
-                if isinstance(a, type) and issubclass(a, BaseModel):
-                    walk(a)
-                stack.extend(typing.get_args(a))
-
-    walk(root)
-    return dict(sorted(out.items()))
