@@ -117,22 +117,22 @@ def main() -> None:
                         "radius_m": r,
                         "wind_ms": w,
                         "criterion": str(crit),
-                        "safe_kmh": res["safe_speed_kmh"],
-                        "unsafe_kmh": res["unsafe_speed_kmh"],
-                        "crossing_kmh": res["crossing_speed_kmh"],
-                        "band_kmh": res["band_kmh"],
-                        "band_parts": res["band_parts"],
+                        "safe_kmh": res.safe_speed_kmh,
+                        "unsafe_kmh": res.unsafe_speed_kmh,
+                        "crossing_kmh": res.crossing_speed_kmh,
+                        "band_kmh": res.band_kmh,
+                        "band_parts": res.band_parts,
                         # where the criterion's metric peaked in the first failing run (which car, which wheelset)
                         "unsafe_where": next(
                             (
                                 e.get("where")
-                                for e in res["evaluations"]
-                                if res["unsafe_speed_kmh"] is not None
-                                and abs(e["speed_kmh"] - res["unsafe_speed_kmh"]) < 1e-6
+                                for e in res.evaluations
+                                if res.unsafe_speed_kmh is not None
+                                and abs(e["speed_kmh"] - res.unsafe_speed_kmh) < 1e-6
                             ),
                             None,
                         ),
-                        "simulations": len(res["evaluations"]),
+                        "simulations": len(res.evaluations),
                         "wall_s": time.perf_counter() - t0,
                     }
                     cache.add(row)

@@ -48,12 +48,12 @@ def main() -> None:
                         points=args.workers)  # fmt: skip
     r = safe_speed(sc, req, wind_speed=args.wind, speed_range=(m_per_s(100), m_per_s(400)), executor=ex)
     wall = time.perf_counter() - t0
-    ev = r["evaluations"]
+    ev = r.evaluations
     per = [e["wall_time_s"] for e in ev if e["wall_time_s"]]
     cut = [e for e in ev if e["status"] == "unloaded"]
     print(f"config {args.config} {sets}; wind {args.wind} m/s, radius {args.radius}, {args.workers} workers")
     print(
-        f"safe speed {r['safe_speed_kmh']:.1f} km/h (fails at {r['unsafe_speed_kmh']}) with {len(ev)} simulations "
+        f"safe speed {r.safe_speed_kmh:.1f} km/h (fails at {r.unsafe_speed_kmh}) with {len(ev)} simulations "
         f"in {wall:.1f} s wall; median {statistics.median(per):.2f} s per simulation; "
         f"{len(cut)} stopped early at full unloading"
     )

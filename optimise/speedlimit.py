@@ -18,7 +18,7 @@ hold); a point any realisation of which failed fails, whatever the aggregate.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
@@ -55,6 +55,62 @@ class SearchRequest:
     robust: RobustSpec | None = None
     split: bool = False
     floor_first: bool = False
+
+
+@dataclass(frozen=True)
+class SafeSpeed:
+    """A safe-speed search's answer: the highest train speed that held [km/h] (None: none in the
+    range), the speed where the limit is crossed (linear between the bracket's ends), its bootstrap
+    band over the realisations (and per random source when split), the lowest speed that failed
+    (None: the range's top held), what was judged, at which wind [m/s] and curve [m], every
+    evaluated point, and the realisations judged on (None: the track as configured)."""
+
+    safe_speed_kmh: float | None
+    crossing_speed_kmh: float | None
+    band_kmh: list[float] | None
+    band_parts: dict | None
+    unsafe_speed_kmh: float | None
+    criterion: str
+    metric: str
+    limit: float
+    wind_speed_ms: float
+    radius_m: float | None
+    evaluations: list[dict]
+    realisations: dict | None
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class WindCurvePoint:
+    """One train speed [km/h] of a characteristic wind curve: the highest wind that held [m/s] (None:
+    none in the range), the crossing, its band (and per random source), the lowest wind that failed
+    (None: the range's top held), the simulations it took and each evaluated point."""
+
+    speed_kmh: float
+    critical_wind_ms: float | None
+    crossing_wind_ms: float | None
+    band_ms: list[float] | None
+    band_parts_ms: dict | None
+    first_failing_wind_ms: float | None
+    evaluations: int
+    runs: list[dict]
+
+
+@dataclass(frozen=True)
+class WindCurve:
+    """A characteristic wind curve (EN 14067-6): what was judged, on which curve [m], one point per
+    train speed, the evaluations in all and the realisations judged on."""
+
+    criterion: str
+    radius_m: float | None
+    points: list[WindCurvePoint]
+    evaluations: int
+    realisations: dict | None
+
+    def to_dict(self) -> dict:
+        return asdict(self)
 
 
 def stopping_early(sc: Scenario, criterion: Criterion | AllOf) -> Scenario:
@@ -118,18 +174,16 @@ def check_realisations(sc: Scenario, robust: RobustSpec | None) -> None:
         raise SearchError(str(exc)) from None
 
 
-def _realisations(robust: RobustSpec | None) -> dict:
+def _realisations(robust: RobustSpec | None) -> dict | None:
     """What a search's answer says about the track realisations it was judged on."""
     if robust is None:
-        return {"realisations": None}
+        return None
     return {
-        "realisations": {
-            "track_seeds": list(robust.track_seeds),
-            "aggregate": robust.aggregate,
-            **({"level": robust.level} if robust.aggregate in ("quantile", "cvar") else {}),
-            **({"k": robust.k} if robust.aggregate == "mean_plus_k_sigma" else {}),
-            "sources": list(robust.sources),
-        }
+        "track_seeds": list(robust.track_seeds),
+        "aggregate": robust.aggregate,
+        **({"level": robust.level} if robust.aggregate in ("quantile", "cvar") else {}),
+        **({"k": robust.k} if robust.aggregate == "mean_plus_k_sigma" else {}),
+        "sources": list(robust.sources),
     }
 
 
@@ -161,7 +215,7 @@ def _stop_undecided(result: SimResult, criterion: Criterion | AllOf) -> bool:
 
 def safe_speed(
     sc: Scenario, req: SearchRequest, *, wind_speed: float, speed_range: tuple[float, float], executor
-) -> dict:
+) -> SafeSpeed:
     """Highest train speed [m/s] in ``speed_range`` meeting ``req.criterion`` at natural wind
     ``wind_speed`` [m/s], on the track as configured or judged over ``req.robust``'s realisations."""
     criterion, robust = req.criterion, req.robust
@@ -192,25 +246,25 @@ def safe_speed(
             "crossing_speed_kmh": kmh_or_none(crossing(bs, criterion, part)),
             "band_kmh": None if pb is None else [kmh(x) for x in pb],
         }
-    return {
-        "safe_speed_kmh": kmh_or_none(b.safe),
-        "crossing_speed_kmh": kmh_or_none(crossing(b, criterion, robust)),
-        "band_kmh": None if band is None else [kmh(x) for x in band],
-        "band_parts": parts or None,
-        "unsafe_speed_kmh": kmh_or_none(b.unsafe),
-        "criterion": str(criterion),
-        "metric": criterion.metric,
-        "limit": criterion.limit,
-        "wind_speed_ms": wind_speed,
-        "radius_m": None if base.track.layout is None else base.track.layout.radius,
-        "evaluations": b.records("speed_kmh", kmh(1.0)),
-        **_realisations(robust),
-    }
+    return SafeSpeed(
+        safe_speed_kmh=kmh_or_none(b.safe),
+        crossing_speed_kmh=kmh_or_none(crossing(b, criterion, robust)),
+        band_kmh=None if band is None else [kmh(x) for x in band],
+        band_parts=parts or None,
+        unsafe_speed_kmh=kmh_or_none(b.unsafe),
+        criterion=str(criterion),
+        metric=criterion.metric,
+        limit=criterion.limit,
+        wind_speed_ms=wind_speed,
+        radius_m=None if base.track.layout is None else base.track.layout.radius,
+        evaluations=b.records("speed_kmh", kmh(1.0)),
+        realisations=_realisations(robust),
+    )
 
 
 def characteristic_wind_curve(
     sc: Scenario, req: SearchRequest, *, train_speeds: list[float], wind_range: tuple[float, float], executor
-) -> dict:
+) -> WindCurve:
     """Critical natural wind speed [m/s] at each train speed [m/s] (EN 14067-6 characteristic
     wind curve): the highest wind in ``wind_range`` meeting ``req.criterion``."""
     criterion, robust = req.criterion, req.robust
@@ -236,22 +290,22 @@ def characteristic_wind_curve(
     brackets, bands = search(robust)
     parts = {source: search(part)[1] for source, part in _source_robusts(base, robust, req.split).items()}
     crossings = [crossing(b, criterion, robust) for b in brackets]
-    return {
-        "criterion": str(criterion),
-        "radius_m": None if base.track.layout is None else base.track.layout.radius,
-        "points": [
-            {
-                "speed_kmh": kmh(v),
-                "critical_wind_ms": b.safe,
-                "crossing_wind_ms": crossings[j],
-                "band_ms": None if bands[j] is None else list(bands[j]),
-                "band_parts_ms": {x: None if p[j] is None else list(p[j]) for x, p in parts.items()} or None,
-                "first_failing_wind_ms": b.unsafe,
-                "evaluations": len(b.evaluations),
-                "runs": b.records("wind_ms"),
-            }
+    return WindCurve(
+        criterion=str(criterion),
+        radius_m=None if base.track.layout is None else base.track.layout.radius,
+        points=[
+            WindCurvePoint(
+                speed_kmh=kmh(v),
+                critical_wind_ms=b.safe,
+                crossing_wind_ms=crossings[j],
+                band_ms=None if bands[j] is None else list(bands[j]),
+                band_parts_ms={x: None if p[j] is None else list(p[j]) for x, p in parts.items()} or None,
+                first_failing_wind_ms=b.unsafe,
+                evaluations=len(b.evaluations),
+                runs=b.records("wind_ms"),
+            )
             for j, (v, b) in enumerate(zip(train_speeds, brackets, strict=True))
         ],
-        "evaluations": sum(len(b.evaluations) for b in brackets),
-        **_realisations(robust),
-    }
+        evaluations=sum(len(b.evaluations) for b in brackets),
+        realisations=_realisations(robust),
+    )

@@ -299,10 +299,10 @@ def test_a_characteristic_wind_curve_over_realisations_says_which_it_was_judged_
     crit = Criterion("en14067_unloading", 0.9)
     res = characteristic_wind_curve(aero, SearchRequest(crit, tolerance=5.0, points=1, robust=spec),
                                     train_speeds=[50.0], wind_range=(10.0, 20.0), executor=_SeedExecutor())  # fmt: skip
-    assert res["realisations"] == {"track_seeds": [1, 2], "aggregate": "max", "sources": ["track", "wind", "aero"]}
-    (point,) = res["points"]
-    assert point["first_failing_wind_ms"] is None and point["critical_wind_ms"] == 20.0
-    assert all(set(e["realisations"]) == {"1", "2"} for e in point["runs"])
+    assert res.realisations == {"track_seeds": [1, 2], "aggregate": "max", "sources": ["track", "wind", "aero"]}
+    (point,) = res.points
+    assert point.first_failing_wind_ms is None and point.critical_wind_ms == 20.0
+    assert all(set(e["realisations"]) == {"1", "2"} for e in point.runs)
 
 
 class _SourceExecutor:
@@ -338,8 +338,8 @@ def test_a_split_band_searches_each_random_source_alone_and_holds_the_others_as_
         ex = _SourceExecutor()
         req = SearchRequest(crit, tolerance=0.2, points=1, robust=spec, split=True)
         res = characteristic_wind_curve(sc, req, train_speeds=[50.0], wind_range=(10.0, 30.0), executor=ex)
-        (point,) = res["points"]
-        parts = point["band_parts_ms"]
+        (point,) = res.points
+        parts = point.band_parts_ms
         assert set(parts) == {"track", "aero"}
         track_seed = sc.track.irregularity.seed
         # the whole band draws both from seed k; the track alone k and the coefficients' configured 0;

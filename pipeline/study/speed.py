@@ -99,8 +99,7 @@ def run_safe_speed(
         )
     finally:
         getattr(ex, "close", lambda: None)()
-    res["wind_loads"] = loaded.wind_basis()
-    return res
+    return {**res.to_dict(), "wind_loads": loaded.wind_basis()}
 
 
 def run_cwc(
@@ -129,6 +128,7 @@ def run_cwc(
     finally:
         getattr(ex, "close", lambda: None)()
     out_dir.mkdir(parents=True, exist_ok=True)
+    res = res.to_dict()
     res["wind"] = sc.wind.name
     res["wind_loads"] = loaded.wind_basis()
     res["vehicle"] = sc.vehicle.name
