@@ -111,6 +111,8 @@ def case_row(study: Study, name: str, c) -> list[str]:
         n = dict(study.loaded.case_seeds).get(name, n_train)
         agg = how.text if how is not None else study.robust.aggregate
         runs = f"{n} training ({'worst' if agg == 'max' else agg}), all unseen"
+    if name in study.loaded.promoted:
+        runs += "; raced: the designs promoted past the first rung only"
     return [
         name,
         "other discipline" if name in own else "safety",
