@@ -94,6 +94,12 @@ class SurrogateBase:
         self._check_x(X)
         if Y.ndim != 2 or Y.shape != (len(X), len(self.names_out)):
             raise ValueError(f"Y must be (n, {len(self.names_out)}), got {Y.shape}")
+        measured = np.isfinite(Y).sum(axis=0)  # NaN: not measured on that sample (a raced case)
+        for name, k in zip(self.names_out, measured, strict=True):
+            if k < 2:
+                raise SurrogateFitError(
+                    f"output {name!r}: measured (finite) on {k} of {len(Y)} samples; at least 2 are needed to fit it"
+                )
         s = self.settings
         self.outputs = OutputChain.fitted(
             self.names_out,

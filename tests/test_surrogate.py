@@ -227,20 +227,26 @@ def test_a_gp_whose_kernel_matrix_is_singular_gets_jitter_instead_of_crashing():
     assert np.all(np.isfinite(gp.predict(u[:20], return_std=True)))
 
 
-def test_a_gp_fit_that_cannot_succeed_raises_one_error_with_the_reason():
+@pytest.mark.parametrize("kind", ["gp", "paper_mlp"])
+def test_an_output_measured_on_too_few_samples_is_refused_naming_it(kind):
+    """A NaN target is an output not measured on that sample (a raced case): one is left out of the
+    fit, an output measured on fewer than two samples cannot be fitted and is refused by name."""
     from surrogate.model import Settings, SurrogateFitError, create
 
     X = np.random.default_rng(1).uniform(0, 1, (30, 3))
     Y = np.column_stack([X[:, 0], X[:, 0] ** 2])
-    Y[4, 1] = np.nan
-    model = create(
-        Settings(kind="gp", output_scales={}),
-        ["a", "b", "c"],
-        ["m0", "m1"],
-        DesignSpace.box(np.zeros(3), np.ones(3)).cube,
-    )
-    with pytest.raises(SurrogateFitError, match="output 'm1'.*NaN"):
-        model.fit(X, Y)
+
+    def model():
+        s = Settings(kind=kind, output_scales={}, epochs=50, hidden=[8], activations=["tanh"])
+        return create(s, ["a", "b", "c"], ["m0", "m1"], DesignSpace.box(np.zeros(3), np.ones(3)).cube)
+
+    one = Y.copy()
+    one[4, 1] = np.nan
+    assert np.all(np.isfinite(model().fit(X, one).predict(X[:5])[0]))
+    few = Y.copy()
+    few[1:, 1] = np.nan
+    with pytest.raises(SurrogateFitError, match=r"output 'm1': measured \(finite\) on 1 of 30 samples"):
+        model().fit(X, few)
 
 
 def test_a_gp_on_an_objective_that_ignores_most_inputs_fits_on_a_subset_and_all_samples():
