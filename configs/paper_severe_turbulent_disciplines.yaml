@@ -5,9 +5,10 @@
 # design space and hunts at 385 km/h (docs/benchmarks.md, "A robust study in turbulent wind"):
 # here running stability, ride, curving and gauge are constraints beside the crosswind
 # objectives, as in the steady disciplines study. Each realisation seed draws the track and the
-# gusts; verification on ten unseen track and wind seeds. Measured (docs/benchmarks.md): the choice
-# meets the stability constraint on its one training realisation but hunts on half the unseen
-# seeds; judge the stability case over several realisations, with a margin, before trusting it.
+# gusts; verification on ten unseen track and wind seeds. The stability, ride and curving cases,
+# raced as in the steady study, run on the designs the crosswind case promotes; in gusts those
+# include the weak yaw dampers, so the critical speed is measured near its bound. What this study
+# found: docs/stability.md.
 extends: paper_severe_disciplines.yaml
 name: paper-severe-turbulent-disciplines
 description: >
