@@ -52,7 +52,7 @@ def test_no_other_distribution_of_the_environment_installs_one_of_the_names():
 
 
 def test_the_wheel_installs_exactly_the_five_packages(tmp_path):
-    p = subprocess.run([sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps", "--no-build-isolation",
+    p = subprocess.run([sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps",
                         "-q", "-w", str(tmp_path)], capture_output=True, text=True)  # fmt: skip
     assert p.returncode == 0, p.stderr
     (wheel,) = tmp_path.glob("crosswind-*.whl")
