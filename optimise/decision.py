@@ -145,10 +145,9 @@ class Decision:
         front_path: str | None,
         raw_front_path: str | None,
     ) -> Decision:
-        """From ``choice`` (:class:`Choice`, :func:`decide`'s), the ``front``
-        it chose from, the store rows of the shortlist's simulations (``rows``, in shortlist order) and
-        of the simulations before (``data_rows``, the rows of decide's ``data``). ``as_design(x)`` ->
-        {name: value};
+        """From ``choice`` (:class:`Choice`, :func:`decide`'s), the ``front`` it chose from, the store
+        rows of the shortlist's simulations (``rows``, in shortlist order) and of the simulations before
+        (``data_rows``, the rows of decide's ``data``). ``as_design(x)`` -> {name: value};
         ``predict(X)`` -> (mean, std) of the final surrogate."""
         from_front = choice.data_index is None
         row = rows[choice.pick] if from_front else data_rows[choice.data_index]

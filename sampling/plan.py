@@ -136,7 +136,7 @@ class EvaluationPlan:
         if not self.promoted:
             return self
         kept = [n for n, _ in self.cases if n not in self.promoted]
-        return replace(self.only(kept), promoted=frozenset(), named=len(self.cases) > 1)
+        return replace(self.only(kept), promoted=frozenset(), named=True)
 
     def only(self, names) -> EvaluationPlan:
         """The same plan with the load cases ``names`` only (a screening's cheaper subset)."""

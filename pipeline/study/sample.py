@@ -121,14 +121,13 @@ def race(
     arm identification and hyperparameter optimization", AISTATS 2016), the realisations as the
     resource: every design X (k, d) on the first ``rungs[0]`` realisations, then at each further rung
     the best ``keep_fraction`` of the rung before (:func:`promoted`, the constraints ``bounded``
-    resolved) on the first ``rungs[i]``. The
-    rungs before the last run at ``robust.screening_fidelity`` when one is given (a cheaper step that
-    ranks the designs as the study's does: benchmarks/bench_fidelity.py), the last on every
-    realisation at the study's fidelity. The first rung leaves out the load cases the config runs on
-    promoted designs only (``race: promoted``: the other disciplines' cases, run from the second rung
-    on). Returns each design's row id on the most realisations it
-    received, which designs stand on every one, and the race's record {"rungs", "designs" per rung,
-    "fidelity"}."""
+    resolved) on the first ``rungs[i]``. The rungs before the last run at
+    ``robust.screening_fidelity`` when one is given (a cheaper step that ranks the designs as the
+    study's does: benchmarks/bench_fidelity.py), the last on every realisation at the study's
+    fidelity. The first rung leaves out the load cases the config runs on promoted designs only
+    (``race: promoted``: the other disciplines' cases, run from the second rung on). Returns each
+    design's row id on the most realisations it received, which designs stand on every one, and the
+    race's record {"rungs", "designs" per rung, "fidelity"}."""
     rob = study.robust
     fid = rob.screening_fidelity
     ids = simulate_designs(study, X, origin, cycle, executor, progress, n_seeds=rungs[0], fidelity=fid,
