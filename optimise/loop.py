@@ -189,23 +189,29 @@ def optimistic_pool(
     return {"pool_X": pool.X, "pool_F": mean, "pool_lcb": pool.F}
 
 
+def fitted_by(make: Callable[[], object]) -> Callable[..., tuple]:
+    """The loop's ``train`` that fits ``make()`` and measures no CV quality (None)."""
+    return lambda X, Y, w=None: (make().fit(X, Y, weights=w), None)
+
+
 def run_loop(
     *,
     evaluator: Evaluator,
     recorder: Recorder,
-    make_surrogate: Callable[[], object],
+    train: Callable[..., tuple],
     space,
     limits: np.ndarray,
     settings: LoopSettings,
     log: Callable[[str], None] = lambda m: None,
-    assess: Callable[..., dict] | None = None,
     constraints: Bounded = Bounded(),
 ) -> LoopOutcome:
     """Run (or resume) the loop; returns how it ended.
 
     The surrogate and the evaluator work on the outputs: the objectives (as many as ``limits``)
     first, then the metrics ``constraints`` hold to bounds; the accuracy criterion is the paper's,
-    summed over the objectives, and the per-metric errors of every output are stored with it."""
+    summed over the objectives, and the per-metric errors of every output are stored with it.
+    ``train(X, Y, w)`` returns the cycle's fitted surrogate and its CV quality (a dict with "r2"
+    per output, or None: :func:`fitted_by`)."""
     s = settings
     final, converged, reason = None, False, "cycle limit reached"
     for c in range(s.max_cycles):
@@ -220,7 +226,7 @@ def run_loop(
             reason = f"simulation budget of {s.max_simulations} reached"
             break
         X, Y = recorder.training_data()
-        model = _trained(recorder, make_surrogate, assess, c, X, Y, log)
+        model = _trained(recorder, train, c, X, Y, log)
         if isinstance(model, str):  # the fit failed: the study stops with the reason
             reason = model
             break
@@ -245,17 +251,15 @@ def run_loop(
     return LoopOutcome(converged, final, reason)
 
 
-def _trained(recorder: Recorder, make_surrogate, assess, c: int, X, Y, log):
-    """Cycle ``c``'s surrogate: the stored one, or one fitted to (X, Y) (weighted by the realisations
+def _trained(recorder: Recorder, train, c: int, X, Y, log):
+    """Cycle ``c``'s surrogate: the stored one, or ``train(X, Y, w)``'s (weighted by the realisations
     behind each target), its cross-validated quality stored with it; the reason (a str) if the fit failed."""
     model = recorder.load_surrogate(c)
     if model is not None:
         return model
     log(f"cycle {c}: training the surrogate on {len(X)} simulations")
     try:
-        w = recorder.training_weights()  # the realisations behind each target, or None
-        model = make_surrogate().fit(X, Y, weights=w)
-        quality = assess(X, Y, w) if assess else None
+        model, quality = train(X, Y, recorder.training_weights())  # weights: the realisations behind each target
     except SurrogateFitError as exc:  # a study never crashes on a fit: it stops with the reason
         reason = f"cycle {c}: the surrogate could not be fitted to {len(X)} simulations: {exc}"
         log(reason)

@@ -41,6 +41,26 @@ def _worker_main(inbox, outbox, parent_pid: int) -> None:  # pragma: no cover - 
             outbox.put((gen, task_id, {"kind": "exception", "reason": reason}))
 
 
+class JobFailed(RuntimeError):
+    """A job run by :func:`gather` did not return: its outcome's kind and reason."""
+
+
+def _call(fn: Callable, args: tuple) -> Any:
+    return fn(*args)
+
+
+def gather(executor, jobs: list[tuple[Callable, tuple]]) -> list:
+    """Run independent jobs ``[(fn, args), …]`` (picklable) on ``executor``; their results in the
+    jobs' order. Raises :class:`JobFailed` with the reason of the first job that did not return."""
+    results: dict[int, Any] = {}
+    for i, outcome in executor.run(_call, list(enumerate(jobs))):
+        if outcome["kind"] != "result":
+            raise JobFailed(f"job {i} ({getattr(jobs[i][0], '__name__', jobs[i][0])}): {outcome['kind']}: "
+                            f"{outcome['reason']}")  # fmt: skip
+        results[i] = outcome["value"]
+    return [results[i] for i in range(len(jobs))]
+
+
 class LocalPool:
     """A process pool that survives timeouts and crashed workers, and keeps its workers (with
     their imports) from one ``run`` to the next: a loop cycle's re-simulations start at once.

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from .model import Surrogate
@@ -31,25 +33,49 @@ def r2(pred: np.ndarray, true: np.ndarray) -> np.ndarray:
     return 1.0 - ss_res / np.maximum(ss_tot, 1e-300)
 
 
-def cross_validate(make, X: np.ndarray, Y: np.ndarray, folds: int, seed: int, weights=None) -> dict:
-    """k-fold CV of ``make() -> Surrogate`` (fitted with the training folds' ``weights`` when given):
-    per-metric R² and mean relative error (%), each over the samples the metric was measured on."""
+Jobs = list[tuple[Callable, tuple]]
+
+
+def serially(jobs: Jobs) -> list:
+    """Run ``[(fn, args), …]`` one after another here; their results in order."""
+    return [fn(*args) for fn, args in jobs]
+
+
+def fitted(make, X: np.ndarray, Y: np.ndarray, weights=None) -> Surrogate:
+    """``make()`` fitted to (X, Y)."""
+    return make().fit(X, Y, weights=weights)
+
+
+def fold_prediction(make, X: np.ndarray, Y: np.ndarray, weights, X_test: np.ndarray) -> np.ndarray:
+    """The mean prediction at X_test of ``make()`` fitted to (X, Y)."""
+    return fitted(make, X, Y, weights).predict(X_test)[0]
+
+
+def _fold_jobs(make, X, Y, folds: int, seed: int, weights) -> tuple[list[np.ndarray], Jobs]:
+    """The k-fold split of (X, Y) (seeded) and one independent fit per fold: (test rows per fold, jobs)."""
     n = len(X)
     folds = max(2, min(folds, n))
     idx = np.random.default_rng(seed).permutation(n)
-    pred = np.zeros_like(Y, dtype=float)
+    tests, jobs = [], []
     for k in range(folds):
         test = idx[k::folds]
         train = np.setdiff1d(idx, test)
         w = None if weights is None else np.asarray(weights, float)[train]
-        model: Surrogate = make().fit(X[train], Y[train], weights=w)
-        pred[test] = model.predict(X[test])[0]
+        tests.append(test)
+        jobs.append((fold_prediction, (make, X[train], Y[train], w, X[test])))
+    return tests, jobs
+
+
+def _quality(make, Y: np.ndarray, tests: list[np.ndarray], preds: list[np.ndarray]) -> dict:
+    pred = np.zeros_like(Y, dtype=float)
+    for test, p in zip(tests, preds, strict=True):
+        pred[test] = p
     names = make().names_out
     rel = relative_errors(pred, Y)
     every = np.all(np.isfinite(Y), axis=1)  # the criterion sums every metric: samples with all measured
     mean_rel = np.nanmean(rel, axis=0) if not every.all() else rel.mean(axis=0)
     out = {
-        "folds": int(folds),
+        "folds": len(tests),
         "criterion_pct_held_out": criterion_pct(pred[every], Y[every]) if every.any() else float("nan"),
         "r2": dict(zip(names, r2(pred, Y).tolist(), strict=True)),
         "mean_relative_error_pct": dict(zip(names, (100 * mean_rel).tolist(), strict=True)),
@@ -58,3 +84,20 @@ def cross_validate(make, X: np.ndarray, Y: np.ndarray, folds: int, seed: int, we
     if not every.all():  # how many samples each metric's figures stand on
         out["n_measured"] = dict(zip(names, np.isfinite(Y).sum(axis=0).tolist(), strict=True))
     return out
+
+
+def cross_validate(make, X: np.ndarray, Y: np.ndarray, folds: int, seed: int, weights=None, run=serially) -> dict:
+    """k-fold CV of ``make() -> Surrogate`` (fitted with the training folds' ``weights`` when given):
+    per-metric R² and mean relative error (%), each over the samples the metric was measured on.
+    The folds' fits are independent jobs run by ``run`` (here, one after another, by default; a
+    process pool's ``run`` needs a picklable ``make``)."""
+    tests, jobs = _fold_jobs(make, X, Y, folds, seed, weights)
+    return _quality(make, Y, tests, run(jobs))
+
+
+def validated_fit(make, X: np.ndarray, Y: np.ndarray, folds: int, seed: int, weights=None, run=serially):
+    """``make()`` fitted to all of (X, Y) and its k-fold CV quality (:func:`cross_validate`): the
+    k + 1 fits are independent jobs, run together by ``run``. Returns (surrogate, quality)."""
+    tests, jobs = _fold_jobs(make, X, Y, folds, seed, weights)
+    model, *preds = run([(fitted, (make, X, Y, weights)), *jobs])
+    return model, _quality(make, Y, tests, preds)

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from optimise.goals import Bounded, GoalError, parse_constraint
+from optimise.loop import fitted_by
 from pipeline.errors import ConfigError
 from pipeline.study.config import load
 
@@ -226,7 +227,7 @@ def test_the_loop_judges_the_objectives_by_the_papers_criterion_and_reports_the_
                      criterion_pct=35, max_cycles=1, max_simulations=50, constraints=False,
                      decision_method="min_worst_ratio", decision_weights=())  # fmt: skip
     bound = Bounded((2,), ("<=",), (1.2,), ("c <= 1.2",))
-    out = run_loop(evaluator=evaluator, recorder=rec, make_surrogate=Biased, space=space, limits=np.array([2.0, 2.0]),
+    out = run_loop(evaluator=evaluator, recorder=rec, train=fitted_by(Biased), space=space, limits=np.array([2.0, 2.0]),
                    settings=s, constraints=bound)  # fmt: skip
     c0 = rec.cycles[0]
     assert out.converged and c0["criterion_pct"] == pytest.approx(0.0, abs=1e-9)

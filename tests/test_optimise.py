@@ -4,7 +4,7 @@ import pytest
 from optimise.accuracy import accuracy_criterion
 from optimise.front import Front
 from optimise.infill import select
-from optimise.loop import LoopSettings, run_loop
+from optimise.loop import LoopSettings, fitted_by, run_loop
 from optimise.preference import hypervolume, shortlist
 from surrogate.model import Settings, create
 
@@ -175,10 +175,10 @@ def _setup(max_cycles=6, fail_every=0):
 
 
 def _loop(prob, rec, evaluator, s, make, limit=3.0, **kw):
+    kw.setdefault("train", fitted_by(make))
     return run_loop(
         evaluator=evaluator,
         recorder=rec,
-        make_surrogate=make,
         space=prob.space,
         limits=np.full(5, limit),
         settings=s,
@@ -204,7 +204,7 @@ def test_failed_resimulations_are_excluded_not_fatal():
     run_loop(
         evaluator=evaluator,
         recorder=rec,
-        make_surrogate=make,
+        train=fitted_by(make),
         space=prob.space,
         limits=np.full(5, 3.0),
         settings=s,
@@ -252,7 +252,7 @@ def test_a_raced_cycle_judges_its_criterion_on_the_designs_on_every_realisation(
 
 def test_resume_mid_loop_gives_the_same_result():
     prob, rec, evaluator, s, make = _setup(max_cycles=2)
-    kw = dict(make_surrogate=make, space=prob.space, limits=np.full(5, 1.2))
+    kw = dict(train=fitted_by(make), space=prob.space, limits=np.full(5, 1.2))
     run_loop(evaluator=evaluator, recorder=rec, settings=s, **kw)  # uninterrupted, 2 cycles
     full = {c: dict(v) for c, v in rec.cycles.items()}
     prob2, rec2, evaluator2, s2, _ = _setup(max_cycles=2)
@@ -281,7 +281,7 @@ def test_min_cv_r2_refuses_a_criterion_met_by_a_poor_surrogate():
             evaluator,
             replace(s, criterion_pct=1e9, min_cv_r2=0.5),
             make,
-            assess=lambda X, Y, w=None, r=r2_m1: {"r2": {"m0": 0.9, "m1": r}},
+            train=lambda X, Y, w=None, r=r2_m1, m=make: (m().fit(X, Y, weights=w), {"r2": {"m0": 0.9, "m1": r}}),
         )
         assert out.converged is converged and len(rec.cycles) == n_cycles
 

@@ -51,6 +51,28 @@ def test_local_pool_isolates_exceptions_crashes_and_timeouts():
     assert out[1]["kind"] == "timeout" and out[2]["value"] == 0.01
 
 
+def test_gather_returns_the_jobs_results_in_order_and_names_a_job_that_failed():
+    """Independent jobs of different functions on one pool: results in the jobs' order; a job that
+    raised stops the gathering with its index, function and reason (the pipeline turns it into the
+    loop's fit failure, with that reason)."""
+    from pipeline.study.train import _on
+    from sampling.executors import JobFailed, gather
+    from surrogate.model import SurrogateFitError
+
+    pool = LocalPool(workers=2, timeout_s=10.0)
+    try:
+        jobs = [(helpers.square, (i,)) for i in range(5)] + [(helpers.sleepy, (0.01,))]
+        assert gather(pool, jobs) == [0, 1, 4, 9, 16, 0.01]
+        bad = [(helpers.square, (2,)), (helpers.boom, (3,))]
+        with pytest.raises(JobFailed, match=r"job 1 \(boom\): exception: RuntimeError: bad design 3"):
+            gather(pool, bad)
+        with pytest.raises(SurrogateFitError, match="bad design 3"):
+            _on(pool, bad)
+        assert gather(pool, [(helpers.square, (7,))]) == [49]  # the pool goes on after a failed job
+    finally:
+        pool.close()
+
+
 def test_runner_retries_then_records_failure_and_carries_on():
     recorded = {}
     counts = run_batch(

@@ -133,6 +133,32 @@ def test_training_is_deterministic():
     np.testing.assert_array_equal(a.predict(X)[0], b.predict(X)[0])
 
 
+def test_a_fit_and_its_folds_on_a_process_pool_are_the_ones_made_here():
+    """The fit on all the data and the k folds' fits are independent seeded jobs: run together on a
+    process pool they give, bit for bit, the surrogate and the CV quality made one after another in
+    this process (where the loop's training runs does not change the study)."""
+    from functools import partial
+
+    from sampling.executors import LocalPool, gather
+    from surrogate.quality import cross_validate, validated_fit
+
+    X, Y = data(60)
+    s = Settings(kind="ensemble", ensemble_size=2, hidden=[16, 12, 8], epochs=150, seed=3, **PAPER)
+    make = partial(create, s, [f"v{i}" for i in range(9)], NAMES, CUBE)
+    model, quality = validated_fit(make, X, Y, folds=3, seed=1)
+    pool = LocalPool(workers=2, timeout_s=120.0)
+    try:
+        pooled, pooled_quality = validated_fit(make, X, Y, folds=3, seed=1, run=partial(gather, pool))
+    finally:
+        pool.close()
+    Xt, _ = data(10, seed=4)
+    np.testing.assert_array_equal(pooled.predict(Xt)[0], model.predict(Xt)[0])
+    np.testing.assert_array_equal(pooled.predict(Xt)[1], model.predict(Xt)[1])
+    assert pooled_quality == quality
+    assert cross_validate(make, X, Y, folds=3, seed=1) == quality  # the same folds as the CV alone
+    assert quality["folds"] == 3 and all(np.isfinite(v) for v in quality["r2"].values())
+
+
 def test_save_load_and_refuse_a_model_for_another_design_space(tmp_path):
     m = fit(n=40, epochs=100)
     p = m.save(tmp_path / "m.pt")

@@ -17,8 +17,7 @@ from pipeline.study.robust import verify
 from pipeline.study.sample import race, simulate_designs
 from pipeline.study.sensitivity import stage_sensitivity
 from pipeline.study.study import Study
-from pipeline.study.train import StoreRecorder, make_surrogate
-from surrogate.quality import cross_validate
+from pipeline.study.train import StoreRecorder, trainer
 
 
 def loop_settings(study: Study) -> LoopSettings:
@@ -63,23 +62,14 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
             + "; ".join(f"{n} (bound {b:.4g})" for n, b in zip(bounded.names, bounded.bounds, strict=True))
         )
     rec = StoreRecorder(study, log)
-    sp = study.exp.surrogate
-
-    def assess(X, Y, w=None):
-        """k-fold CV quality of the surrogate trained in this cycle (stored with the cycle)."""
-        q = cross_validate(lambda: make_surrogate(study), X, Y, folds=sp.cv_folds, seed=sp.seed, weights=w)
-        q.pop("predictions")
-        return q
-
     out = run_loop(
         evaluator=evaluator,
         recorder=rec,
-        make_surrogate=lambda: make_surrogate(study),
+        train=trainer(study, executor),
         space=study.space,
         limits=study.limits,
         settings=s,
         log=log,
-        assess=assess,
         constraints=bounded,
     )
     final = out.final_cycle

@@ -2,23 +2,53 @@
 
 from __future__ import annotations
 
+from functools import partial
 from pathlib import Path
 
 from pipeline.errors import StageError
 from pipeline.study.records import design_key, load_front_file, save_front_file, training_data, training_weights
 from pipeline.study.study import Study
+from sampling.executors import JobFailed, gather
 from surrogate import model as surrogates
-from surrogate.model import ModelMismatchError, Settings, Surrogate
-from surrogate.quality import cross_validate
+from surrogate.model import ModelMismatchError, Settings, Surrogate, SurrogateFitError
+from surrogate.quality import serially, validated_fit
 
 
 def surrogate_settings(study: Study) -> Settings:
     return study.exp.surrogate.settings()
 
 
-def make_surrogate(study: Study) -> Surrogate:
+def surrogate_factory(study: Study) -> partial:
+    """A picklable ``() -> Surrogate`` (unfitted) for the study's settings, space and outputs."""
     sp = study.space
-    return surrogates.create(surrogate_settings(study), sp.names, study.outputs, sp.cube)
+    return partial(surrogates.create, surrogate_settings(study), sp.names, study.outputs, sp.cube)
+
+
+def make_surrogate(study: Study) -> Surrogate:
+    return surrogate_factory(study)()
+
+
+def trainer(study: Study, executor=None):
+    """The loop's ``train(X, Y, w) -> (surrogate, CV quality)``: the fit on all the data and the k
+    folds' fits are independent, so they run together on ``executor`` (the simulations' pool, idle
+    while the surrogate trains), or here one after another without one. Each fit is seeded and
+    single-threaded, so where it runs does not change it."""
+    sp = study.exp.surrogate
+    run = serially if executor is None else partial(_on, executor)
+
+    def train(X, Y, w=None):
+        model, q = validated_fit(surrogate_factory(study), X, Y, folds=sp.cv_folds, seed=sp.seed, weights=w, run=run)
+        q.pop("predictions")
+        return model, q
+
+    return train
+
+
+def _on(executor, jobs) -> list:
+    try:
+        return gather(executor, jobs)
+    except JobFailed as exc:  # the loop stops on a fit that failed, with its reason
+        raise SurrogateFitError(str(exc)) from exc
 
 
 def load_surrogate(study: Study, path: Path) -> Surrogate:
@@ -34,18 +64,11 @@ def stage_train(study: Study, cycle: int | None = None) -> dict:
         raise StageError(f"only {len(X)} successful simulations in the store; run 'crosswind sample' first")
     cycle = cycle if cycle is not None else len(study.store.cycles())
     w = training_weights(study)
-    model = make_surrogate(study).fit(X, Y, weights=w)
+    model, q = trainer(study)(X, Y, w)
     path = study.store.subdir("models") / f"surrogate_cycle{cycle:03d}.pt"
     path = model.save(path, extra={"config_hash": study.loaded.config_hash, "trained_by": "train"})
-    q = cross_validate(
-        lambda: make_surrogate(study), X, Y, folds=study.exp.surrogate.cv_folds, seed=study.exp.surrogate.seed,
-        weights=w,
-    )  # fmt: skip
-    q_small = {k: v for k, v in q.items() if k != "predictions"}
-    study.store.upsert_cycle(
-        cycle, n_train=len(X), surrogate_path=str(path.relative_to(study.store.root)), quality=q_small
-    )
-    return {"cycle": cycle, "n_train": len(X), "model": str(path), "quality": q_small}
+    study.store.upsert_cycle(cycle, n_train=len(X), surrogate_path=str(path.relative_to(study.store.root)), quality=q)
+    return {"cycle": cycle, "n_train": len(X), "model": str(path), "quality": q}
 
 
 class StoreRecorder:
