@@ -223,6 +223,35 @@ window.addEventListener('load', function () {
 """
 
 
+def test_the_histories_simulated_on_the_pool_are_those_simulated_in_this_process(report, tmp_path):
+    """The benchmark's and the chosen design's histories, simulated on the study's pool of two
+    workers, are the very arrays this process simulates for the same designs: where a run goes
+    changes nothing in it."""
+    import json
+
+    import numpy as np
+
+    from pipeline.study.histories import load_history, simulate_histories
+    from pipeline.study.store import RunStore
+
+    copy = tmp_path / "run"
+    shutil.copytree(report.parent.parent, copy)
+    shutil.rmtree(copy / "histories")
+    st = RunStore(copy, writer=False, create=False)
+    chosen = json.loads(st.get_meta("chosen"))["design"]
+    st.close()
+    study = open_study(load(CONFIGS / "quick.yaml", SMALL), copy)
+    try:
+        assert simulate_histories(study, chosen, None, log=lambda m: None) == ["benchmark", "chosen"]
+        for name, x in (("benchmark", study.space.benchmark()), ("chosen", study.space.vector(chosen))):
+            pooled, here = load_history(report.parent.parent, name, x), load_history(copy, name, x)
+            assert pooled is not None and here is not None and pooled.keys() == here.keys()
+            for k, v in pooled.items():
+                assert np.array_equal(v, here[k]), (name, k)
+    finally:
+        study.store.close()
+
+
 @pytest.mark.skipif(CHROMIUM is None and not os.environ.get("CI"), reason="Chromium is not installed here")
 def test_time_histories_zoom_together_benchmark_and_chosen(report, tmp_path):
     """The interactive time histories hold the benchmark and the chosen design in each of the six

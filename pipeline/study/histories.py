@@ -41,24 +41,27 @@ def load_history(root: Path, name: str, design: np.ndarray | None = None) -> dic
     return h
 
 
-def simulate_histories(study: Study, chosen_design: dict[str, float] | None, log=print) -> list[str]:
+def simulate_histories(study: Study, chosen_design: dict[str, float] | None, executor=None, log=print) -> list[str]:
     """Simulate and store the benchmark's and the chosen design's ({name: value}, design units)
-    histories that are not stored yet for these designs; returns the names simulated."""
+    histories that are not stored yet for these designs, in one batch on ``executor`` (the study's
+    pool; in this process when None); returns the names simulated."""
     sp = study.space
     designs = {"benchmark": sp.benchmark()}
     if chosen_design:
         designs["chosen"] = sp.vector(chosen_design, check_bounds=False)
+    todo = {n: x for n, x in designs.items() if load_history(study.store.root, n, x) is None}
+    if not todo:
+        return []
     sc = study.cases[0][1]
     if study.robust is not None:  # the first training realisation
         sc = with_track_seed(sc, study.robust.track_seeds[0], study.robust.sources)
+    log(f"simulating the time histories for the report: {', '.join(todo)}")
+    ev = Evaluator(MemoryStore(), executor or InlineExecutor(),
+                   lambda d: sp.to_si(sp.vector(d, check_bounds=False)), retries=0, history=True)  # fmt: skip
+    plan = EvaluationPlan(((study.cases[0][0], sc),))
+    judged = ev.evaluate([sp.as_dict(x) for x in todo.values()], plan, "history").judged
     done = []
-    for name, x in designs.items():
-        if load_history(study.store.root, name, x) is not None:
-            continue
-        log(f"simulating the {name} design's time histories for the report")
-        ev = Evaluator(MemoryStore(), InlineExecutor(), lambda d: sp.to_si(sp.vector(d, check_bounds=False)),
-                       retries=0, history=True)  # fmt: skip
-        r = ev.evaluate([sp.as_dict(x)], EvaluationPlan(((study.cases[0][0], sc),)), "history").judged[0]
+    for (name, x), r in zip(todo.items(), judged, strict=True):
         if not r.ok:
             log(f"{name}: no histories ({r.status}: {r.reason})")
             continue

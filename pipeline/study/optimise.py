@@ -76,7 +76,7 @@ def stage_optimise(study: Study, executor, log=print) -> dict:
     chosen = None if final is None else _choose(study, rec, final, executor, log, s, bounded)
     study.store.set_meta("loop", {**out.to_dict(), "wall_time_s": time.perf_counter() - t0})
     stage_sensitivity(study)
-    simulate_histories(study, chosen.design if chosen else None, log=log)
+    simulate_histories(study, chosen.design if chosen else None, executor, log=log)
     return {**out.to_dict(), "chosen": chosen.to_dict() if chosen else None}
 
 
