@@ -86,18 +86,17 @@ def _quality(make, Y: np.ndarray, tests: list[np.ndarray], preds: list[np.ndarra
     return out
 
 
-def cross_validate(make, X: np.ndarray, Y: np.ndarray, folds: int, seed: int, weights=None, run=serially) -> dict:
+def cross_validate(make, X: np.ndarray, Y: np.ndarray, folds: int, seed: int, weights=None) -> dict:
     """k-fold CV of ``make() -> Surrogate`` (fitted with the training folds' ``weights`` when given):
-    per-metric R² and mean relative error (%), each over the samples the metric was measured on.
-    The folds' fits are independent jobs run by ``run`` (here, one after another, by default; a
-    process pool's ``run`` needs a picklable ``make``)."""
+    per-metric R² and mean relative error (%), each over the samples the metric was measured on."""
     tests, jobs = _fold_jobs(make, X, Y, folds, seed, weights)
-    return _quality(make, Y, tests, run(jobs))
+    return _quality(make, Y, tests, serially(jobs))
 
 
 def validated_fit(make, X: np.ndarray, Y: np.ndarray, folds: int, seed: int, weights=None, run=serially):
     """``make()`` fitted to all of (X, Y) and its k-fold CV quality (:func:`cross_validate`): the
-    k + 1 fits are independent jobs, run together by ``run``. Returns (surrogate, quality)."""
+    k + 1 fits are independent jobs, run together by ``run`` (one after another here by default; a
+    process pool's ``run`` needs a picklable ``make``). Returns (surrogate, quality)."""
     tests, jobs = _fold_jobs(make, X, Y, folds, seed, weights)
     model, *preds = run([(fitted, (make, X, Y, weights)), *jobs])
     return model, _quality(make, Y, tests, preds)
