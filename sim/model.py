@@ -325,8 +325,9 @@ def _prestep(built: Built, rails: RailInputs, driveline, curve, wind: WindLoads,
     hold = full_unloading_window(sc.postprocess, sc.solver.output_rate, slowest or sc.speed, sc.solver.end_time)
     rules = StopRules(sc, built.table, built.drop, len(ws_nodes), hold=hold, car_names=built.car_names)
     current, start_of_step = exu.ConfigurationType.Current, exu.ConfigurationType.StartOfStep
-    ws_index: list[np.ndarray] = []
+    known: list = []  # once assembled: the system data, the wheelsets' places in its coordinates, the x rates
     rails_time = [None]  # the time rails.now was last set for [s]
+    at_state = np.empty_like(rails.now)  # the rails at the state's time
     no_turn = [0.0] * n_cars
     layout = built.layout
 
@@ -334,21 +335,23 @@ def _prestep(built: Built, rails: RailInputs, driveline, curve, wind: WindLoads,
         # the state read here is the last converged one, at the start of the step that ends at t:
         # the checks compare it with the rails at that time (those the previous call set, unless the
         # step was retried), the contact gets the rails at t
-        t_state = mbs.systemData.GetTime(start_of_step) if t > 0.0 else 0.0
-        if not ws_index:  # the wheelsets' places in the system's coordinates (known once assembled)
-            ws_index.append(np.array([[mbs.GetNodeODE2Index(n) + k for k in range(6)] for n in ws_nodes]))
-        q_all = mbs.systemData.GetODE2Coordinates(configuration=current)
-        qs = q_all[ws_index[0]]
-        at_state = rails.now.copy() if rails_time[0] == t_state else irr.at(route_x0 + motion.distance(t_state))[0]
+        if not known:
+            data = mbs.systemData
+            index = np.array([[mbs.GetNodeODE2Index(n) + k for k in range(6)] for n in ws_nodes])
+            x_index = np.ascontiguousarray(index[:, 0])
+            known.extend([data, index, lambda: data.GetODE2Coordinates_t(configuration=current)[x_index]])
+        data, index, x_rate = known
+        t_state = data.GetTime(start_of_step) if t > 0.0 else 0.0
+        qs = data.GetODE2Coordinates(configuration=current)[index]
+        if rails_time[0] == t_state:
+            at_state[:] = rails.now
+        else:
+            at_state[:] = irr.at(route_x0 + motion.distance(t_state))[0]
         speed = float(motion.speed(t))
-        vals, slopes = irr.at(route_x0 + motion.distance(t))
-        rails.now[:] = vals
-        rails.rate[:] = slopes * speed
+        irr.into(route_x0, float(motion.distance(t)), speed, rails.now, rails.rate)
         rails.speed[0] = speed
         rails_time[0] = t
-        driveline.step(
-            mbs, t, qs, lambda: mbs.systemData.GetODE2Coordinates_t(configuration=current)[ws_index[0][:, 0]]
-        )
+        driveline.step(mbs, t, qs, x_rate)
         headings = no_turn  # of the track at each car body since the approach [rad]
         if curve is not None:
             rails.curvature[:], headings = curve.update(layout, t)

@@ -54,12 +54,19 @@ class Motion:
 
     def speed(self, t):
         """[m/s]"""
+        if type(t) is float and self.tr == 0.0:  # the per-step call: the same arithmetic on floats
+            return self.v0 if self.constant else self.v0 + self.a * max(t - self.t0, 0.0)
         if self.constant:
             return np.full(np.shape(t), self.v0) if np.ndim(t) else self.v0
         return self.v0 + self.a * self._f1(np.asarray(t, dtype=float) - self.t0)
 
     def distance(self, t):
         """Distance run since t = 0 [m]."""
+        if type(t) is float and self.tr == 0.0:  # the per-step call: the same arithmetic on floats
+            if self.constant:
+                return self.v0 * t
+            tau = max(t - self.t0, 0.0)
+            return self.v0 * t + self.a * (tau * tau / 2.0)
         if self.constant:
             return self.v0 * (t if np.ndim(t) == 0 else np.asarray(t, dtype=float))
         t = np.asarray(t, dtype=float)

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -93,6 +94,30 @@ class Irregularity:
         vals = self.rails[:, i] * (1 - w) + self.rails[:, i + 1] * w
         slopes = self.slopes[:, i] * (1 - w) + self.slopes[:, i + 1] * w
         return vals, slopes
+
+    def into(self, X0: np.ndarray, d: float, speed: float, now: np.ndarray, rate: np.ndarray) -> None:
+        """The rails at route positions ``X0`` + ``d`` [m] into ``now`` (4, k) and their time rates at
+        ``speed`` [m/s] (slope × speed) into ``rate``: :meth:`at` for the per-step call, in place."""
+        _interp_rails_into(self.rails, self.slopes, self.x, X0, d, speed, now, rate)
+
+
+@njit(cache=True)
+def _interp_rails_into(rails, slopes, x, X0, d, speed, now, rate):
+    """:meth:`Irregularity.into`: :func:`_interp_rails` at X0 + d, the slopes times ``speed``."""
+    x0 = x[0]
+    dx = x[1] - x[0]
+    top = rails.shape[1] - 1.000001
+    for j in range(X0.shape[0]):
+        u = (X0[j] + d - x0) / dx
+        if u < 0.0:
+            u = 0.0
+        elif u > top:
+            u = top
+        i = int(u)
+        w = u - i
+        for c in range(4):
+            now[c, j] = rails[c, i] * (1 - w) + rails[c, i + 1] * w
+            rate[c, j] = (slopes[c, i] * (1 - w) + slopes[c, i + 1] * w) * speed
 
 
 @njit(cache=True)
@@ -217,16 +242,34 @@ class Layout:
 
     def at(self, X: np.ndarray) -> dict[str, np.ndarray]:
         """κ, roll, heading, lateral and dκ/dX at route positions ``X`` (linear interpolation)."""
-        return {
-            name: np.interp(X, self.x, getattr(self, name))
-            for name in ("curvature", "roll", "heading", "lateral", "curvature_rate")
-        }
+        return {name: np.interp(X, self.x, getattr(self, name)) for name in LAYOUT_CHANNELS}
+
+    @cached_property
+    def _channels(self) -> np.ndarray:
+        """The channels of :data:`LAYOUT_CHANNELS` stacked (5, n)."""
+        return np.ascontiguousarray(np.stack([getattr(self, n) for n in LAYOUT_CHANNELS]))
+
+    def at_few(self, X: np.ndarray) -> np.ndarray:
+        """:meth:`at` for the per-step call, compiled: (5, k) κ, roll, heading, lateral, dκ/dX."""
+        return _interp_layout(self.x, self._channels, X)
 
     def segment(self, X: float) -> str:
         """Name of the segment at route position ``X`` [m]."""
         if self.straight:
             return "straight"
         return SEGMENTS[int(np.searchsorted(np.asarray(self.ends), X, side="right"))] if X >= 0 else "approach"
+
+
+LAYOUT_CHANNELS = ("curvature", "roll", "heading", "lateral", "curvature_rate")
+
+
+@njit(cache=True)
+def _interp_layout(x, channels, X):
+    """np.interp of every channel (c, n) at ``X`` (k,): (c, k), as :meth:`Layout.at` (numba's np.interp)."""
+    out = np.empty((channels.shape[0], X.shape[0]))
+    for c in range(channels.shape[0]):
+        out[c] = np.interp(X, x, channels[c])
+    return out
 
 
 def layout_geometry(layout: CurveLayout | None, length: float, *, start: float = 0.0, dx: float = 0.05) -> Layout:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 from exudyn.itemInterface import LoadForceVector, LoadTorqueVector, MarkerBodyRigid
+from numba import njit
 
 from ..track import Layout
 from ..units import GRAVITY
@@ -50,6 +51,7 @@ class TrackFrames:
         self._pb = np.array([lk.pb for lk in links])
         self._base = np.array([np.pad(lk.base, (0, 6 - lk.base.size)) for lk in links])
         self._objs = [(lk.obj, 6 if lk.kind == "rigid" else 3) for lk in links]
+        self.frame_acceleration = motion.frame_acceleration  # the motion is fixed: asked once
         self.loads = []
         for f in frames:
             body = f.body
@@ -60,41 +62,60 @@ class TrackFrames:
                     mbs.AddLoad(LoadTorqueVector(markerNumber=m, loadVector=[0.0, 0.0, 0.0])),
                 )
             )
-
-    def offsets(self, g: dict) -> np.ndarray:
-        """Connector offsets (n_links, 6; the first 3 for Cartesian connectors) for the frame
-        geometry ``g`` (arrays over the bodies, car body first)."""
-        dX = self.x_model - self.x_model[0]  # only differences to the car body's frame matter
-        lat = g["lateral"] - g["lateral"][0] - g["heading"][0] * dX
-        yaw = g["heading"] - g["heading"][0]
-        roll = g["roll"] - g["roll"][0]
-
-        def shift(i, p):  # (n,) body indices, (n, 3) marker positions -> (n, 3) geometric displacement
-            vx, vy, vz = p[:, 0], p[:, 1], self.h[i] + p[:, 2]
-            return np.stack([-yaw[i] * vy, lat[i] + yaw[i] * vx - roll[i] * vz, roll[i] * vy], axis=1)
-
-        d = np.zeros((len(self._objs), 6))
-        d[:, :3] = shift(self._ib, self._pb) - shift(self._ia, self._pa)
-        d[:, 3] = roll[self._ib] - roll[self._ia]
-        d[:, 5] = yaw[self._ib] - yaw[self._ia]
-        return self._base - d
+        self._last = [None] * len(frames)  # the loads last set on each body (fy, fz, tz) [N, N·m]
+        self._last_offsets = [None] * len(links)  # the offsets last set on each connector
 
     def update(self, layout: Layout, t: float) -> tuple[np.ndarray, list[float]]:
         """Set loads and offsets at time ``t`` [s]; returns the curvature at the wheelsets [1/m]
         and the track heading at each car body [rad]."""
         mo = self.motion
-        g = layout.at(self.x_route0 + mo.distance(t))
-        k, r = g["curvature"], g["roll"]
+        k, r, heading, lateral, rate = layout.at_few(self.x_route0 + mo.distance(t))
         v2 = float(mo.speed(t)) ** 2
-        ay = -GRAVITY * np.sin(r) - v2 * k * np.cos(r)
-        az = GRAVITY * (1.0 - np.cos(r)) + v2 * k * np.sin(r)
-        mz = -self.izz * v2 * g["curvature_rate"]
-        if mo.frame_acceleration:
+        sin_r, cos_r = np.sin(r), np.cos(r)
+        ay = -GRAVITY * sin_r - v2 * k * cos_r
+        az = GRAVITY * (1.0 - cos_r) + v2 * k * sin_r
+        mz = -self.izz * v2 * rate
+        if self.frame_acceleration:
             mz = mz - self.izz * float(mo.acceleration(t)) * k
-        mbs = self.mbs
-        for i, (lf, lm) in enumerate(self.loads):
-            mbs.SetLoadParameter(lf, "loadVector", [0.0, float(self.mass[i] * ay[i]), float(self.mass[i] * az[i])])
-            mbs.SetLoadParameter(lm, "loadVector", [0.0, 0.0, float(mz[i])])
-        for (obj, n), off in zip(self._objs, self.offsets(g).tolist(), strict=True):
-            mbs.SetObjectParameter(obj, "offset", off[:n])
-        return k[self.wheelsets], g["heading"][self.carbodies].tolist()
+        mbs, last = self.mbs, self._last
+        values = zip((self.mass * ay).tolist(), (self.mass * az).tolist(), mz.tolist(), strict=True)
+        for i, ((lf, lm), (fy, fz, tz)) in enumerate(zip(self.loads, values, strict=True)):
+            if last[i] != (fy, fz, tz):  # set only what changed (nothing on the straight approach)
+                mbs.SetLoadParameter(lf, "loadVector", [0.0, fy, fz])
+                mbs.SetLoadParameter(lm, "loadVector", [0.0, 0.0, tz])
+                last[i] = (fy, fz, tz)
+        offsets = _offsets(self.x_model, self.h, self._ia, self._ib, self._pa, self._pb, self._base, lateral, heading,
+                           r).tolist()  # fmt: skip
+        for j, ((obj, n), off) in enumerate(zip(self._objs, offsets, strict=True)):
+            off = off[:n]
+            if self._last_offsets[j] != off:
+                mbs.SetObjectParameter(obj, "offset", off)
+                self._last_offsets[j] = off
+        return k[self.wheelsets], heading[self.carbodies].tolist()
+
+
+@njit(cache=True)
+def _offsets(x_model, h, ia, ib, pa, pb, base, lateral, heading, roll):
+    """Connector offsets (n_links, 6; the first 3 for Cartesian connectors) for the frame geometry
+    (``lateral``, ``heading``, ``roll`` over the bodies, car body first): each link's base offset
+    less the geometric displacement of its marker b against its marker a in their two frames; only
+    differences to the car body's frame matter."""
+    n_links = ia.shape[0]
+    out = np.empty((n_links, 6))
+    for j in range(n_links):
+        d = np.zeros(6)
+        for side in range(2):
+            i = ib[j] if side == 0 else ia[j]
+            p = pb[j] if side == 0 else pa[j]
+            lat = lateral[i] - lateral[0] - heading[0] * (x_model[i] - x_model[0])
+            yaw = heading[i] - heading[0]
+            rl = roll[i] - roll[0]
+            vx, vy, vz = p[0], p[1], h[i] + p[2]
+            sh = (-yaw * vy, lat + yaw * vx - rl * vz, rl * vy)
+            for c in range(3):
+                d[c] = sh[c] if side == 0 else d[c] - sh[c]
+        d[3] = (roll[ib[j]] - roll[0]) - (roll[ia[j]] - roll[0])
+        d[5] = (heading[ib[j]] - heading[0]) - (heading[ia[j]] - heading[0])
+        for c in range(6):
+            out[j, c] = base[j, c] - d[c]
+    return out

@@ -53,33 +53,31 @@ class StopRules:
     def check(self, t_state: float, qs: np.ndarray, rails: np.ndarray) -> tuple[str, str] | None:
         """(status, reason) to stop with, or None; ``qs`` (n, 6) wheelset coordinates at
         ``t_state`` [s], ``rails`` (4, n) the rails' left y, right y, left z, right z there [m]."""
-        if not np.all(np.isfinite(qs)):
-            return "diverged", f"non-finite wheelset state at t = {t_state:.3f} s"
-        s, gaps = _shifts_and_gaps(
+        finite, s_max, iw_s, g_max, iw_g, gaps = _screen(
             np.ascontiguousarray(qs, dtype=float), np.ascontiguousarray(rails, dtype=float), self.drop, self.half,
             *self.grid,
         )  # fmt: skip
-        if s.max() > self.s_lim:
-            iw = int(np.argmax(s.max(axis=0)))
+        if not finite:
+            return "diverged", f"non-finite wheelset state at t = {t_state:.3f} s"
+        if s_max > self.s_lim:
             return (
                 "flange_climb",
-                f"{self.wheelset_name(iw)} shifted {s.max() * 1e3:.1f} mm "
+                f"{self.wheelset_name(iw_s)} shifted {s_max * 1e3:.1f} mm "
                 f"towards its flange at t = {t_state:.3f} s (limit {self.s_lim * 1e3:.1f} mm)",
             )
         # vertical gap of every wheel above its rail (rigid-contact height at the current shift);
         # gap > 0 is exactly the contact law's zero normal force
         for si in range(2):
-            gap = gaps[si]
             if self.stop_unloaded and t_state >= self.skip:
-                stop = self._unloading(si, gap, t_state)
+                stop = self._unloading(si, gaps[si], t_state)
                 if stop:
                     return stop
-            if gap.max() > self.lift_lim:
-                iw = int(np.argmax(gap))
+            if g_max[si] > self.lift_lim:
+                iw = int(iw_g[si])
                 return (
                     "wheel_lift",
                     f"{self.wheelset_name(iw)} {'left' if si == 0 else 'right'} wheel "
-                    f"{gap[iw] * 1e3:.1f} mm off its rail "
+                    f"{g_max[si] * 1e3:.1f} mm off its rail "
                     f"at t = {t_state:.3f} s (limit {self.lift_lim * 1e3:.1f} mm, the flange height)",
                 )
         return None
@@ -99,6 +97,40 @@ class StopRules:
                     f"{self.hold * 1e3:.0f} ms, the metrics' post-processing window)",
                 )
         return None
+
+
+@njit(cache=True)
+def _nan_max(a):
+    """(largest element, its first index) of ``a`` (n,); NaN (and its index) if any is NaN, as np.max."""
+    m, k = a[0], 0
+    for i in range(a.shape[0]):
+        if np.isnan(a[i]):
+            return a[i], i
+        if a[i] > m:
+            m, k = a[i], i
+    return m, k
+
+
+@njit(cache=True)
+def _screen(qs, rails, drop, half, roll0, inv_dr, shift0, inv_ds, cols):
+    """What :meth:`StopRules.check` tests, compiled: (all of ``qs`` finite, the largest shift towards
+    a flange [m], its wheelset, each side's largest gap (2,) [m], its wheelset (2,), the gaps (2, n))
+    (:func:`_shifts_and_gaps`; the shifts and gaps are not computed for a non-finite state)."""
+    n = qs.shape[0]
+    g_max = np.zeros(2)
+    iw_g = np.zeros(2, dtype=np.int64)
+    for i in range(n):
+        for k in range(qs.shape[1]):
+            if not np.isfinite(qs[i, k]):
+                return False, 0.0, 0, g_max, iw_g, np.zeros((2, n))
+    s, gaps = _shifts_and_gaps(qs, rails, drop, half, roll0, inv_dr, shift0, inv_ds, cols)
+    per_ws = np.empty(n)  # each wheelset's larger shift of its two wheels
+    for i in range(n):
+        per_ws[i] = max(s[0, i], s[1, i]) if not (np.isnan(s[0, i]) or np.isnan(s[1, i])) else np.nan
+    s_max, iw_s = _nan_max(per_ws)
+    for si in range(2):
+        g_max[si], iw_g[si] = _nan_max(gaps[si])
+    return True, s_max, iw_s, g_max, iw_g, gaps
 
 
 @njit(cache=True)

@@ -26,7 +26,7 @@ class WindLoads:
         self.turbulence = list(turbulence) if turbulence is not None else [None] * len(self.winds)
         self.cg_heights = [car.vehicle.carbody.cg_height for car in cars]  # each car's own
         self.steady = [False] * len(self.winds)
-        self.settled = [False] * len(self.winds)
+        self.settled = [w.scale == 0.0 for w in self.winds]  # a wind scaled to nothing: its loads stay at zero
 
     def hold_when_steady(self, constant_speed: bool, straight: bool) -> None:
         """Set a ramp-and-hold wind once after its ramp where its loads cannot change any more."""
