@@ -16,6 +16,7 @@ from __future__ import annotations
 import multiprocessing as mp
 import os
 import queue
+import signal
 import time
 import traceback
 from collections.abc import Callable, Iterable, Iterator
@@ -23,6 +24,9 @@ from typing import Any
 
 
 def _worker_main(inbox, outbox, parent_pid: int) -> None:  # pragma: no cover - runs in a child process
+    # Ctrl-C reaches the whole process group: the coordinator alone answers it (it stops the workers
+    # busy on its run); a worker that caught it would report its run as failed and go on with the next
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     while True:
         try:
             item = inbox.get(timeout=1.0)

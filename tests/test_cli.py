@@ -157,6 +157,40 @@ def test_kill_9_during_sampling_loses_only_what_was_in_flight(tmp_path):
 
 
 @pytest.mark.slow
+def test_ctrl_c_stops_the_workers_records_no_failure_and_the_run_resumes(tmp_path):
+    run = tmp_path / "run"
+    args = [sys.executable, "-c", "from pipeline.cli import main; main()", "sample", str(CONFIGS / "quick.yaml"),
+            "--run-dir", str(run), "--n", "8", "--workers", "2", "--set", "scenario.solver.end_time=4 s"]  # fmt: skip
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    db = run / "store.sqlite"
+    deadline = time.time() + 300
+    done = 0
+    while time.time() < deadline and done < 2:
+        time.sleep(0.3)
+        if db.exists():
+            try:
+                done = sqlite3.connect(db).execute("SELECT COUNT(*) FROM simulations WHERE status = 'ok'").fetchone()[0]
+            except sqlite3.Error:
+                pass
+    workers = [p.name for p in Path("/proc").iterdir()
+               if p.name.isdigit() and _ppid(p.name) == proc.pid and "spawn_main" in _cmd(p.name)]  # fmt: skip
+    assert workers, "expected the pool's worker processes"
+    os.killpg(proc.pid, signal.SIGINT)  # what a terminal's Ctrl-C does: the whole process group
+    _, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, stderr.decode()[-2000:]
+    assert "interrupted" in stderr.decode()
+    assert not [w for w in workers if Path(f"/proc/{w}").exists() and "spawn_main" in _cmd(w)]
+    con = sqlite3.connect(db)
+    statuses = [r[0] for r in con.execute("SELECT status FROM simulations")]
+    con.close()
+    assert "ok" in statuses and set(statuses) <= {"ok", "pending"}  # an interrupted run is not stored as failed
+    res = subprocess.run(args, capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    rows = sqlite3.connect(db).execute("SELECT status FROM simulations").fetchall()
+    assert len(rows) == 9 and all(r[0] == "ok" for r in rows)
+
+
+@pytest.mark.slow
 def test_run_end_to_end_status_report_and_resume(tmp_path):
     run = tmp_path / "run"
     sets = [

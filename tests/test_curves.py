@@ -6,7 +6,7 @@ import pytest
 from sim.model import contact_setup
 from sim.params import CurveLayout
 from sim.simulate import simulate
-from sim.track import layout_geometry
+from sim.track import LAYOUT_CHANNELS, layout_geometry
 
 from .conftest import scenario
 
@@ -59,6 +59,9 @@ def test_layout_heading_versine_and_balance_cant():
     g = geo.at(np.array([200.0, 210.0, 220.0]))
     assert (g["lateral"][0] - 2 * g["lateral"][1] + g["lateral"][2]) / 100.0 == pytest.approx(1 / 2000, rel=1e-3)
     assert g["roll"][1] == pytest.approx(-np.arcsin(lay.cant_height / 1.5), rel=1e-9)  # left curve: right rail up
+    # the compiled per-step lookup reads the same geometry, to the last bit, at any route position
+    X = np.random.default_rng(3).uniform(-5.0, 610.0, 7)
+    assert np.array_equal(geo.at_few(X), np.stack([geo.at(X)[n] for n in LAYOUT_CHANNELS]))
     assert [geo.segment(x) for x in (5, 50, 200, 350, 500)] == [
         "approach", "transition in", "circle", "transition out", "exit",
     ]  # fmt: skip

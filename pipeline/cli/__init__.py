@@ -27,14 +27,21 @@ app.command("contact", help=CONTACT_HELP)(contact_command)
 app.command("conicity")(conicity_command)
 
 
+INTERRUPTED = "interrupted: finished simulations are stored; run the same command to resume"
+
+
 def main() -> None:
     """Entry point: a domain error prints its message and exits 2 (bad input); anything else is a
     failure of the tool and exits 1 with its traceback."""
     try:
         app()
     except KeyboardInterrupt:
-        err.print("interrupted: finished simulations are stored; run the same command to resume")
+        err.print(INTERRUPTED)
         sys.exit(130)
+    except SystemExit as exc:  # typer turns Ctrl-C into exit code 130 and says nothing
+        if exc.code == 130:
+            err.print(INTERRUPTED)
+        raise
     except Exception as exc:  # noqa: BLE001
         if not is_domain_error(exc):
             raise
