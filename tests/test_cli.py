@@ -160,12 +160,12 @@ def test_kill_9_during_sampling_loses_only_what_was_in_flight(tmp_path):
 def test_ctrl_c_stops_the_workers_records_no_failure_and_the_run_resumes(tmp_path):
     run = tmp_path / "run"
     args = [sys.executable, "-c", "from pipeline.cli import main; main()", "sample", str(CONFIGS / "quick.yaml"),
-            "--run-dir", str(run), "--n", "8", "--workers", "2", "--set", "scenario.solver.end_time=4 s"]  # fmt: skip
+            "--run-dir", str(run), "--n", "8", "--workers", "2", "--set", "scenario.solver.end_time=20 s"]  # fmt: skip
     proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
     db = run / "store.sqlite"
     deadline = time.time() + 300
     done = 0
-    while time.time() < deadline and done < 2:
+    while time.time() < deadline and done < 1:  # the first run stored, seven more to go
         time.sleep(0.3)
         if db.exists():
             try:
@@ -175,6 +175,7 @@ def test_ctrl_c_stops_the_workers_records_no_failure_and_the_run_resumes(tmp_pat
     workers = [p.name for p in Path("/proc").iterdir()
                if p.name.isdigit() and _ppid(p.name) == proc.pid and "spawn_main" in _cmd(p.name)]  # fmt: skip
     assert workers, "expected the pool's worker processes"
+    assert proc.poll() is None, "the sampling ended before it could be interrupted"
     os.killpg(proc.pid, signal.SIGINT)  # what a terminal's Ctrl-C does: the whole process group
     _, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 130, stderr.decode()[-2000:]
