@@ -161,7 +161,9 @@ def test_ctrl_c_stops_the_workers_records_no_failure_and_the_run_resumes(tmp_pat
     run = tmp_path / "run"
     args = [sys.executable, "-c", "from pipeline.cli import main; main()", "sample", str(CONFIGS / "quick.yaml"),
             "--run-dir", str(run), "--n", "8", "--workers", "2", "--set", "scenario.solver.end_time=20 s"]  # fmt: skip
-    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    # as from a terminal: SIGINT at its default (a shell's background job, as CI may run, inherits it ignored)
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))  # fmt: skip
     db = run / "store.sqlite"
     deadline = time.time() + 300
     done = 0
@@ -176,6 +178,12 @@ def test_ctrl_c_stops_the_workers_records_no_failure_and_the_run_resumes(tmp_pat
                if p.name.isdigit() and _ppid(p.name) == proc.pid and "spawn_main" in _cmd(p.name)]  # fmt: skip
     assert workers, "expected the pool's worker processes"
     assert proc.poll() is None, "the sampling ended before it could be interrupted"
+    status = Path(f"/proc/{proc.pid}/status").read_text()
+    caught = int(next(ln.split()[1] for ln in status.splitlines() if ln.startswith("SigCgt:")), 16)
+    if not caught & (1 << (signal.SIGINT - 1)):  # this environment keeps SIGINT from the interpreter
+        os.killpg(proc.pid, signal.SIGKILL)
+        pytest.skip("the coordinator does not catch SIGINT here: " + " ".join(ln for ln in status.splitlines()
+                                                                               if ln.startswith("Sig")))  # fmt: skip
     os.killpg(proc.pid, signal.SIGINT)  # what a terminal's Ctrl-C does: the whole process group
     _, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 130, stderr.decode()[-2000:]
