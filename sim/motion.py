@@ -16,6 +16,7 @@ The tread force rises linearly from ``start_time`` over ``ramp_time``: f(t) = cl
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -32,9 +33,9 @@ class Motion:
     tr: float = 0.0
     inertial: bool = True
 
-    @property
+    @cached_property
     def frame_acceleration(self) -> bool:
-        """Whether the bodies carry the d'Alembert force of a changing speed."""
+        """Whether the bodies carry the d'Alembert force of a changing speed (asked every step)."""
         return self.a != 0.0 and self.inertial
 
     @property

@@ -86,8 +86,10 @@ class Irregularity:
         """Rail values and slopes at route positions ``X`` (k,): two (4, k) arrays (linear
         interpolation, clamped at the ends)."""
         X = np.asarray(X, dtype=float)
-        if X.ndim == 1 and X.size <= 64:  # the per-step call: compiled, no temporaries
-            return _interp_rails(self.rails, self.slopes, float(self.x[0]), self.dx, X)
+        if X.ndim == 1 and X.size <= 64:  # a few positions: compiled, no temporaries
+            vals, slopes = np.empty((4, X.size)), np.empty((4, X.size))
+            _interp_rails_into(self.rails, self.slopes, self.x, X, 0.0, 1.0, vals, slopes)
+            return vals, slopes
         u = np.clip((X - self.x[0]) / self.dx, 0.0, len(self.x) - 1.000001)
         i = u.astype(int)
         w = u - i
@@ -103,7 +105,8 @@ class Irregularity:
 
 @njit(cache=True)
 def _interp_rails_into(rails, slopes, x, X0, d, speed, now, rate):
-    """:meth:`Irregularity.into`: :func:`_interp_rails` at X0 + d, the slopes times ``speed``."""
+    """:meth:`Irregularity.at` at X0 + d element by element, into ``now`` and (the slopes times
+    ``speed``) into ``rate``: the same arithmetic as the array path."""
     x0 = x[0]
     dx = x[1] - x[0]
     top = rails.shape[1] - 1.000001
@@ -118,27 +121,6 @@ def _interp_rails_into(rails, slopes, x, X0, d, speed, now, rate):
         for c in range(4):
             now[c, j] = rails[c, i] * (1 - w) + rails[c, i + 1] * w
             rate[c, j] = (slopes[c, i] * (1 - w) + slopes[c, i + 1] * w) * speed
-
-
-@njit(cache=True)
-def _interp_rails(rails, slopes, x0, dx, X):
-    """:meth:`Irregularity.at` for a few positions, the same arithmetic element by element."""
-    k = X.shape[0]
-    top = rails.shape[1] - 1.000001
-    vals = np.empty((4, k))
-    slp = np.empty((4, k))
-    for j in range(k):
-        u = (X[j] - x0) / dx
-        if u < 0.0:
-            u = 0.0
-        elif u > top:
-            u = top
-        i = int(u)
-        w = u - i
-        for c in range(4):
-            vals[c, j] = rails[c, i] * (1 - w) + rails[c, i + 1] * w
-            slp[c, j] = slopes[c, i] * (1 - w) + slopes[c, i + 1] * w
-    return vals, slp
 
 
 def kick_pulse(x: np.ndarray, start: float, length: float, amplitude: float) -> np.ndarray:

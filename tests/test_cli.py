@@ -101,6 +101,22 @@ def _cmd(pid: str) -> str:
         return ""
 
 
+def _pool_workers_once_stored(db: Path, pid: int, n: int) -> list[str]:
+    """Wait (up to 300 s) until ``db`` holds ``n`` finished simulations; then the pool's worker
+    processes of the coordinator ``pid``."""
+    deadline = time.time() + 300
+    done = 0
+    while time.time() < deadline and done < n:
+        time.sleep(0.3)
+        if db.exists():
+            try:
+                done = sqlite3.connect(db).execute("SELECT COUNT(*) FROM simulations WHERE status = 'ok'").fetchone()[0]
+            except sqlite3.Error:
+                pass
+    return [p.name for p in Path("/proc").iterdir()
+            if p.name.isdigit() and _ppid(p.name) == pid and "spawn_main" in _cmd(p.name)]  # fmt: skip
+
+
 @pytest.mark.slow
 def test_kill_9_during_sampling_loses_only_what_was_in_flight(tmp_path):
     run = tmp_path / "run"
@@ -120,20 +136,7 @@ def test_kill_9_during_sampling_loses_only_what_was_in_flight(tmp_path):
     ]
     proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
     db = run / "store.sqlite"
-    deadline = time.time() + 300
-    done = 0
-    while time.time() < deadline and done < 3:
-        time.sleep(0.3)
-        if db.exists():
-            try:
-                done = sqlite3.connect(db).execute("SELECT COUNT(*) FROM simulations WHERE status = 'ok'").fetchone()[0]
-            except sqlite3.Error:
-                pass
-    workers = [
-        p.name
-        for p in Path("/proc").iterdir()
-        if p.name.isdigit() and _ppid(p.name) == proc.pid and "spawn_main" in _cmd(p.name)
-    ]
+    workers = _pool_workers_once_stored(db, proc.pid, 3)
     assert workers, "expected the pool's worker processes"
     os.kill(proc.pid, signal.SIGKILL)  # the coordinator only: its workers must not linger as orphans
     proc.wait()
@@ -165,17 +168,7 @@ def test_ctrl_c_stops_the_workers_records_no_failure_and_the_run_resumes(tmp_pat
     proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))  # fmt: skip
     db = run / "store.sqlite"
-    deadline = time.time() + 300
-    done = 0
-    while time.time() < deadline and done < 1:  # the first run stored, seven more to go
-        time.sleep(0.3)
-        if db.exists():
-            try:
-                done = sqlite3.connect(db).execute("SELECT COUNT(*) FROM simulations WHERE status = 'ok'").fetchone()[0]
-            except sqlite3.Error:
-                pass
-    workers = [p.name for p in Path("/proc").iterdir()
-               if p.name.isdigit() and _ppid(p.name) == proc.pid and "spawn_main" in _cmd(p.name)]  # fmt: skip
+    workers = _pool_workers_once_stored(db, proc.pid, 1)  # the first run stored, seven more to go
     assert workers, "expected the pool's worker processes"
     assert proc.poll() is None, "the sampling ended before it could be interrupted"
     status = Path(f"/proc/{proc.pid}/status").read_text()

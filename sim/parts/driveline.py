@@ -37,7 +37,6 @@ class Driveline:
                     mb = mbs.AddMarker(MarkerBodyRigid(bodyNumber=b, localPosition=[0.0, 0.0, 0.0]))
                     self.bogie_torques.append(mbs.AddLoad(LoadTorqueVector(markerNumber=mb, loadVector=[0.0] * 3)))
         self.motion = motion
-        self.frame_acceleration = motion.frame_acceleration  # the motion is fixed: asked once
         self.r0, self.inertia_spin = v.geometry.wheel_radius, v.wheelset.inertia_yy
         self.f_tread = tread_forces(sc)  # [N] per wheelset, times the drive factor
         self.mass_loads = [f.gravity_load for car in cars for f in car.frames]
@@ -64,7 +63,7 @@ class Driveline:
     def apply(self, mbs, t: float, tread) -> None:
         """Tread torques (``tread`` [N] per wheelset) on the spins, less their share of the frame's
         acceleration; the reaction on each bogie frame; the frame's d'Alembert force on every body."""
-        a = float(self.motion.acceleration(t)) if self.frame_acceleration else 0.0
+        a = float(self.motion.acceleration(t)) if self.motion.frame_acceleration else 0.0
         r0 = self.r0
         torque = [float(f) * r0 for f in tread]
         spin_inertia = self.inertia_spin * a / r0

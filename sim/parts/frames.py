@@ -51,7 +51,6 @@ class TrackFrames:
         self._pb = np.array([lk.pb for lk in links])
         self._base = np.array([np.pad(lk.base, (0, 6 - lk.base.size)) for lk in links])
         self._objs = [(lk.obj, 6 if lk.kind == "rigid" else 3) for lk in links]
-        self.frame_acceleration = motion.frame_acceleration  # the motion is fixed: asked once
         self.loads = []
         for f in frames:
             body = f.body
@@ -75,7 +74,7 @@ class TrackFrames:
         ay = -GRAVITY * sin_r - v2 * k * cos_r
         az = GRAVITY * (1.0 - cos_r) + v2 * k * sin_r
         mz = -self.izz * v2 * rate
-        if self.frame_acceleration:
+        if mo.frame_acceleration:
             mz = mz - self.izz * float(mo.acceleration(t)) * k
         mbs, last = self.mbs, self._last
         values = zip((self.mass * ay).tolist(), (self.mass * az).tolist(), mz.tolist(), strict=True)
